@@ -83,14 +83,23 @@ def jacobian_at(rhs: sp.Matrix, point: dict[sp.Symbol, sp.Expr]) -> sp.Matrix:
 
 
 def mode_data(factor: sp.Expr) -> tuple[tuple[sp.Expr, ...], sp.Expr, sp.Expr]:
-    """Eigenvalues, damping ratio and natural frequency of a monic factor in ``lambda``."""
+    """Eigenvalues, damping ratio and natural frequency of a monic factor in ``lambda``.
+
+    A complex pair is written ``-zeta w_n +- i w_d`` with the damped frequency ``w_d > 0``.
+    """
     coeffs = coefficients_of(factor, lam)
-    roots = tuple(sp.simplify(r) for r in sp.solve(factor, lam))
     if len(coeffs) == 2:
-        return roots, sp.Integer(1), sp.simplify(coeffs[1])
+        return (sp.simplify(-coeffs[1]),), sp.Integer(1), sp.simplify(coeffs[1])
     if len(coeffs) == 3:
-        wn = sp.sqrt(coeffs[2])
-        return roots, sp.simplify(coeffs[1] / (2 * wn)), sp.simplify(wn)
+        _, c1, c0 = coeffs
+        wn = sp.sqrt(c0)
+        disc = sp.simplify(c1**2 / 4 - c0)
+        if disc.is_negative:
+            root = sp.I * sp.simplify(sp.sqrt(-disc))
+        else:
+            root = sp.simplify(sp.sqrt(disc))
+        centre = sp.simplify(-c1 / 2)
+        return (centre + root, centre - root), sp.simplify(c1 / (2 * wn)), sp.simplify(wn)
     raise ValueError(f"factor of degree {len(coeffs) - 1} is not first or second order: {factor}")
 
 

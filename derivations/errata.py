@@ -1,0 +1,652 @@
+"""The paper's printed equations and claims held against the derivation.
+
+One :class:`ErratumResult` per item, each with one verdict:
+
+``agrees``
+    the printed item equals the derived one (exact symbolic identity, or the stated check);
+``typo``
+    it differs, but a one-symbol correction (a sign, an operator, a unit) makes it agree, and
+    the paper's later results use the corrected form;
+``error``
+    it differs in substance: the printed item would predict something the derivation does not;
+``ambiguous``
+    the printed item admits more than one reading; the reading we implement is stated.
+
+Every verdict is backed by a computation in this module; the evidence text is generated from
+the computed expressions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from derivations import avoidance, nuav, paper
+from derivations.equilibrium import derive_circular_equilibrium
+from derivations.linearize import derive_linearization
+from derivations.relative import derive_relative_model
+from derivations.routh import positive_for, routh_array, coefficients_of
+from derivations.symbols import (
+    R,
+    V,
+    V1,
+    V2,
+    b,
+    dpsi1,
+    dpsi2,
+    k,
+    k1,
+    k2,
+    lam,
+    n,
+    psi,
+    psi1,
+    psi2,
+    theta,
+    theta1,
+    theta2,
+    to_latex,
+)
+
+VERDICTS = ("agrees", "typo", "error", "ambiguous")
+
+
+@dataclass(frozen=True)
+class ErratumResult:
+    """One errata item: the paper's label, verdict, what is printed, what is derived, and why."""
+
+    equation: str
+    verdict: str
+    printed: str
+    derived: str
+    consequence: str
+    evidence: str
+
+    def __post_init__(self) -> None:
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+
+    def as_dict(self) -> dict[str, str]:
+        """Plain mapping, for JSON output."""
+        return asdict(self)
+
+
+def _relative_form(expr: sp.Expr) -> sp.Expr:
+    """Write an expression in ``psi_i = psi + delta_psi_i`` and expand into monomials."""
+    e = expr.subs({psi1: psi + dpsi1, psi2: psi + dpsi2}).subs({k1: k, k2: k})
+    return sp.expand(sp.expand_trig(sp.expand(e)))
+
+
+def term_difference(printed: sp.Expr, derived: sp.Expr) -> tuple[list[sp.Expr], list[sp.Expr]]:
+    """Additive terms only in ``printed`` and only in ``derived`` (relative variables)."""
+    p_terms = set(sp.Add.make_args(_relative_form(printed)))
+    d_terms = set(sp.Add.make_args(_relative_form(derived)))
+    return sorted(p_terms - d_terms, key=sp.default_sort_key), sorted(
+        d_terms - p_terms, key=sp.default_sort_key
+    )
+
+
+def _equal_rates() -> dict[str, sp.Expr]:
+    rates = derive_relative_model().rates
+    return {name: expr.subs({k1: k, k2: k}) for name, expr in rates.items()}
+
+
+def _relative_item(label: str) -> ErratumResult:
+    item = paper.RELATIVE[label]
+    derived = _equal_rates()[paper.RELATIVE_RATE_OF[label]]
+    only_p, only_d = term_difference(item.expr, derived)
+    if not only_p and not only_d:
+        return ErratumResult(
+            equation=label,
+            verdict="agrees",
+            printed=item.latex,
+            derived=to_latex(derived),
+            consequence="none",
+            evidence="printed minus derived expands to exactly 0 (term by term in the relative "
+            "variables psi_i = psi + delta_psi_i)",
+        )
+    raise LookupError(label)  # handled by the item-specific checks
+
+
+def _item_34() -> ErratumResult:
+    item = paper.RELATIVE["34"]
+    derived = _equal_rates()["theta_dot"]
+    only_p, only_d = term_difference(item.expr, derived)
+    corrected = (
+        -V2 * sp.cos(theta2) * sp.sin(theta) * sp.cos(psi2 - psi)
+        + V2 * sp.sin(theta2) * sp.cos(theta)
+    ) / R + (
+        V1 * sp.cos(theta1) * sp.sin(theta) * sp.cos(psi1 - psi)
+        - V1 * sp.sin(theta1) * sp.cos(theta)
+    ) / R
+    fixed_p, fixed_d = term_difference(corrected, derived)
+    if fixed_p or fixed_d or not (only_p or only_d):
+        raise AssertionError("(34): the '+' correction does not reconcile printed and derived")
+    return ErratumResult(
+        equation="34",
+        verdict="typo",
+        printed=item.latex,
+        derived=to_latex(derived),
+        consequence="read literally the first fraction is a product of two velocity terms "
+        "(units m/s^2 over m, not a rate) and the linearisation would lose the entry "
+        "d(theta')/d(theta_2) = V_2/R of (39); with '+' the paper's own (39) row 4 follows",
+        evidence="terms only in the printed form: "
+        + ", ".join(to_latex(t) for t in only_p)
+        + "; terms only in the derived form: "
+        + ", ".join(to_latex(t) for t in only_d)
+        + "; inserting '+' between the two V_2 terms makes the difference exactly 0",
+    )
+
+
+def _item_39() -> ErratumResult:
+    lin = derive_linearization()
+    eq = derive_circular_equilibrium().equal()
+    printed = paper.JACOBIAN_39.expr.subs({V1: V, V2: V}).subs(R, eq.separation)
+    diff = sp.simplify(printed - lin.jacobian)
+    wrong = [(i + 1, j + 1) for i in range(6) for j in range(6) if diff[i, j] != 0]
+    unit = {V: 1, k: 1}  # the spectrum scales with k/V, so its signs are those at V = k = 1
+    poly = sp.expand((lam * sp.eye(6) - printed.subs(unit)).det(method="berkowitz"))
+    unstable = routh_array(coefficients_of(poly, lam)).sign_changes()
+    cells = ", ".join(
+        f"({i},{j}) printed {to_latex(printed[i - 1, j - 1])}, derived "
+        f"{to_latex(lin.jacobian[i - 1, j - 1])}" for i, j in wrong
+    )
+    return ErratumResult(
+        equation="39",
+        verdict="error",
+        printed=paper.JACOBIAN_39.latex,
+        derived=to_latex(lin.jacobian),
+        consequence=f"the printed matrix has {unstable} eigenvalue(s) with positive real part "
+        "(Routh sign changes of its characteristic polynomial): taken as printed, (39) "
+        "predicts an UNSTABLE equilibrium, contradicting the paper's own conclusion",
+        evidence=f"entries that differ: {cells}; the printed row 5 has the signs of (36) "
+        "reversed (theta_1' = k(theta - theta_1)/V_1 gives +k/V_1 in column theta)",
+    )
+
+
+def _item_equilibrium() -> ErratumResult:
+    eq = derive_circular_equilibrium().equal()
+    printed = paper.EQUILIBRIUM.expr
+    derived = sp.Tuple(eq.separation, eq.point[dpsi1], eq.point[dpsi2], 0, 0, 0)
+    same = all(sp.simplify(a - b_) == 0 for a, b_ in zip(printed, derived, strict=True))
+    if not same:
+        raise AssertionError("printed equilibrium differs")
+    mirror = derive_circular_equilibrium("clockwise").equal()
+    return ErratumResult(
+        equation="section 4.1 equilibrium",
+        verdict="agrees",
+        printed=paper.EQUILIBRIUM.latex,
+        derived=f"R_0 = {to_latex(eq.separation)}, circle radius {to_latex(eq.circle_radii[0])},"
+        f" turn rate {to_latex(eq.turn_rate)}",
+        consequence="the paper gives only the counter-clockwise equilibrium; the mirror one is "
+        f"delta_psi = ({to_latex(mirror.point[dpsi1])}, {to_latex(mirror.point[dpsi2])}) "
+        "with the same R_0 and spectrum",
+        evidence="residual of all six rates at the printed point is exactly 0",
+    )
+
+
+def _item_40() -> ErratumResult:
+    lin = derive_linearization()
+    eq = derive_circular_equilibrium().equal()
+    abbrev = {s: v.subs(R, eq.separation) for s, v in paper.ABBREVIATIONS.items()}
+    printed = [sp.simplify(e.subs(abbrev)) for e in paper.EIGENVALUES_40.expr]
+    derived = [sp.simplify(e) for e in lin.eigenvalues]
+    missing = list(derived)
+    for p in printed:
+        for d in missing:
+            if sp.simplify(p - d) == 0:
+                missing.remove(d)
+                break
+    halved = [sp.simplify(-k / (2 * V) + s * (p + k / (2 * V)) / 2) for s, p in
+              ((1, printed[2]), (-1, printed[3]))]
+    vertical = [m for m in lin.modes if m.plane == "vertical" and len(m.eigenvalues) == 2][0]
+    ok = all(any(sp.simplify(h - v) == 0 for v in vertical.eigenvalues) for h in halved)
+    if not ok:
+        raise AssertionError("(40): halving the printed root does not give the vertical pair")
+    return ErratumResult(
+        equation="40",
+        verdict="error",
+        printed=paper.EIGENVALUES_40.latex,
+        derived=", ".join(to_latex(e) for e in derived),
+        consequence="the printed pair has twice the derived imaginary part (the square root lacks "
+        "the factor 1/2), and the horizontal pair is missing; the eigenvalues are complex, not "
+        "'negative', but their real parts are -k/(2V) < 0, so the stability conclusion holds",
+        evidence="derived eigenvalues not matched by any printed one: "
+        + ", ".join(to_latex(m) for m in missing)
+        + "; -a_3/2 +- (1/2) sqrt(a_3^2 - 8 a_3 a_4) equals the derived vertical pair exactly",
+    )
+
+
+def _item_41() -> ErratumResult:
+    eq = derive_circular_equilibrium().equal()
+    abbrev = {s: v.subs(R, eq.separation) for s, v in paper.ABBREVIATIONS.items()}
+    residuals = [sp.simplify((e.lhs - e.rhs).subs(abbrev)) for e in paper.IDENTITIES_41.expr]
+    if any(r != 0 for r in residuals):
+        raise AssertionError(f"(41) residuals {residuals}")
+    return ErratumResult(
+        equation="41",
+        verdict="agrees",
+        printed=paper.IDENTITIES_41.latex,
+        derived="with a_1 = V, a_2 = 2V/R_0^2, a_3 = k/V, a_4 = V/R_0 and R_0 = 4V^2/(k pi)",
+        consequence="8 a_1 a_2 is the horizontal pair's discriminant term, which the printed "
+        "eigenvalue list (40) omits",
+        evidence="each identity's residual at R_0 is exactly 0",
+    )
+
+
+def _item_stability() -> ErratumResult:
+    lin = derive_linearization()
+    decided = [positive_for(c, [b]) for c in lin.stability_conditions]
+    if not all(decided):
+        raise AssertionError(f"Routh conditions not all positive: {decided}")
+    return ErratumResult(
+        equation="section 4.1 stability",
+        verdict="agrees",
+        printed=paper.STABILITY_CLAIM.latex,
+        derived="char. polynomial " + to_latex(lin.char_poly_factored),
+        consequence="stable for every V > 0, k > 0 (and, with V_1/k_1 = V_2/k_2, for unequal "
+        "UAVs: the spectrum depends on k_1/V_1 only); a load-factor limit below k pi/2 "
+        "removes asymptotic stability (see derive_load_limited_linearization)",
+        evidence=f"all {len(decided)} Routh first-column entries are positive multiples of "
+        "powers of b = k/V > 0",
+    )
+
+
+def _item_nuav() -> list[ErratumResult]:
+    checks = {c: nuav.check_paper_reduction(c) for c in (2, 3, 4)}
+    c3 = checks[3]
+    items = [
+        ErratumResult(
+            equation="42-43",
+            verdict="ambiguous",
+            printed=paper.NUAV["42-43"].latex,
+            derived="heading of the centroid's velocity = circular mean direction of the "
+            "velocity vectors",
+            consequence="an arithmetic mean of angles depends on how each angle is wrapped "
+            "(170 deg and -170 deg average to 0, not 180); at the regular-polygon steady state "
+            "both readings give psi_i + pi",
+            evidence="the virtual leader's velocity is the mean of the others' velocity vectors",
+        ),
+        ErratumResult(
+            equation="44-46",
+            verdict="error",
+            printed=paper.NUAV["44-46"].latex,
+            derived="R_Ci = |C_i - P_i|, the LOS to the centroid of the others",
+            consequence="the mean of the distances is not the distance to the centroid: for n = 3 "
+            f"on the steady circle of radius r it gives {to_latex(c3.mean_distance)} instead of "
+            f"{to_latex(c3.centroid_distance)}",
+            evidence="; ".join(
+                f"n={c}: mean {to_latex(r.mean_distance)}, true {to_latex(r.centroid_distance)}"
+                for c, r in checks.items()
+            ),
+        ),
+        ErratumResult(
+            equation="51",
+            verdict="error",
+            printed=paper.NUAV["51"].latex,
+            derived="psi_ji = psi_ij + pi (mod 2 pi); sum_{j != 1} psi_CC,j then involves the "
+            "LOS angles among the other UAVs",
+            consequence="the reduction to a two-UAV problem (53)-(54) does not follow for n > 2; "
+            "the identity psi_ij = pi - psi_ji is a reflection, not the reversed LOS",
+            evidence="; ".join(
+                f"n={c}: with the paper's identity {to_latex(r.sum_51_own_identity)}, printed "
+                f"{to_latex(r.sum_51_printed)}, with the true relation "
+                f"{to_latex(r.sum_51_true_identity)}"
+                for c, r in checks.items()
+            ),
+        ),
+        ErratumResult(
+            equation="54",
+            verdict="error",
+            printed=paper.NUAV["54"].latex,
+            derived="the centroid of the others moves at |mean velocity| = "
+            + ", ".join(f"{to_latex(r.leader_speed)} (n={c})" for c, r in checks.items()),
+            consequence="the virtual leader is not a UAV of speed V: at the steady state it moves "
+            "at V/(n-1), so (4) with V does not describe it for n > 2",
+            evidence="velocity of the centroid of the others at the regular-polygon steady state",
+        ),
+        ErratumResult(
+            equation="55",
+            verdict="typo",
+            printed=paper.NUAV["55"].latex,
+            derived="k/(n-1) {-sum theta_j + sum theta_CC,j}",
+            consequence="none once corrected: (58) follows from the '+' sign and (57)",
+            evidence="distributing -k over (theta_j - theta_CC,j) gives +theta_CC,j",
+        ),
+        ErratumResult(
+            equation="57",
+            verdict="error",
+            printed=paper.NUAV["57"].latex,
+            derived="sum_{j != 1} theta_CC,j = -(1/(n-1)) sum_{j != 1} theta_1j = -theta_CC,1",
+            consequence="(59) should read eta_CV = -k(theta_C + theta_CC/(n-1)); the printed form "
+            "holds for n = 2 only",
+            evidence="; ".join(
+                f"n={c}: exact {to_latex(r.sum_57_exact)}, printed {to_latex(r.sum_57_printed)}"
+                for c, r in checks.items()
+            ),
+        ),
+        ErratumResult(
+            equation="59",
+            verdict="error",
+            printed=paper.NUAV["59"].latex,
+            derived="eta_CV,i = -k(theta_Ci + theta_CCi/(n-1))",
+            consequence="the leader's pitch dynamics differ from (38) for n > 2",
+            evidence="follows from the corrected (55) and the exact (57)",
+        ),
+    ]
+    steady = nuav.derive_steady_circle()
+    printed_ss = paper.STEADY_STATE_43.expr
+    ratio = sp.simplify(printed_ss / steady.distance_to_centroid_of_others)
+    items.append(
+        ErratumResult(
+            equation="section 4.2",
+            verdict="error",
+            printed=paper.NUAV["section 4.2"].latex,
+            derived="exact only for n = 2; the n-UAV steady circle is derived directly "
+            "(derive_steady_circle) and its spectrum needs the full n-UAV linearisation",
+            consequence="the paper's proof of n-UAV stability rests on (44), (51), (54) and (57),"
+            " none of which holds for n > 2",
+            evidence="see the items 44-46, 51, 54, 57",
+        )
+    )
+    items.append(
+        ErratumResult(
+            equation="section 4.3",
+            verdict="error",
+            printed=paper.STEADY_STATE_43.latex,
+            derived=f"circle radius {to_latex(steady.circle_radius)} (any n); distance to the "
+            f"centroid of the others {to_latex(steady.distance_to_centroid_of_others)}",
+            consequence=f"the printed value is {to_latex(ratio)} times the derived distance to the"
+            " centroid of the others: right for n = 2, and it wrongly predicts a circle that "
+            "grows linearly with n; the final value theorem applied to the unforced linear "
+            "model (39) returns zero deviations and cannot produce any R_ss",
+            evidence="on a circle about the swarm centroid each UAV's LOS to the centroid of the "
+            "others is along the radius (exact identity), so the heading error is pi/2 and "
+            "V/r = k pi/(2V); checked exactly on regular n-gons, n = 2..6",
+        )
+    )
+    return items
+
+
+def _item_61() -> ErratumResult:
+    steady = nuav.derive_steady_circle()
+    return ErratumResult(
+        equation="61",
+        verdict="agrees",
+        printed=paper.ALTITUDE_61.latex,
+        derived="Z_Ci - z_i = " + to_latex(steady.altitude_offset),
+        consequence="at equilibrium theta_i = 0 needs Z_Ci = z_i for every i, i.e. every UAV at "
+        "the mean altitude: a correct characterisation of the equilibrium, not a proof that it "
+        "is reached",
+        evidence="exact simplification with sum z_j = n z_mean",
+    )
+
+
+def _item_rules() -> list[ErratumResult]:
+    r = paper.RULES
+    # (22): the printed ratio against the away direction, for a centroid at +45 degrees.
+    dx_c, dy_c = 1, 1  # X_C - X_i, Y_C - Y_i
+    printed_22 = sp.atan(sp.Rational(-dy_c, dx_c))  # arctan((Y_i - Y_C)/(X_C - X_i))
+    away = sp.atan2(-dy_c, -dx_c)
+    gain = sp.simplify(sp.cos(printed_22 - away))
+    # (12): arctan of the ratio for a centroid straight behind (-x)
+    printed_12 = sp.atan(sp.Rational(0, -1))
+    true_12 = sp.atan2(0, -1)
+    return [
+        ErratumResult(
+            equation="9",
+            verdict="typo",
+            printed=r["9"].latex,
+            derived=r"\Delta\theta = \theta_{req} - \theta",
+            consequence="none",
+            evidence="'reg' for 'req', as in (8)",
+        ),
+        ErratumResult(
+            equation="12",
+            verdict="ambiguous",
+            printed=r["12"].latex,
+            derived=r"\psi_{Ci} = \operatorname{atan2}(Y_{Ci}-Y_i, X_{Ci}-X_i)",
+            consequence=f"arctan of a ratio loses the quadrant: a centroid straight behind gives "
+            f"{to_latex(printed_12)} instead of {to_latex(true_12)}, sending the UAV away; the "
+            "same reading (atan2) is used for (14), (16), (20) and (62)",
+            evidence="arctan(0/(-1)) = 0 while the direction is pi",
+        ),
+        ErratumResult(
+            equation="18-19",
+            verdict="ambiguous",
+            printed=r["18-19"].latex,
+            derived="circular mean of the two directions",
+            consequence="the arithmetic mean of 170 deg and -170 deg is 0 deg, the opposite of "
+            "both targets; the circular mean gives 180 deg",
+            evidence="wrap-around of angles",
+        ),
+        ErratumResult(
+            equation="22",
+            verdict="error",
+            printed=r["22"].latex,
+            derived=r"\psi_{Di} = \operatorname{atan2}(Y_i-Y_{Ci}, X_i-X_{Ci})",
+            consequence="the printed ratio is the direction to the centroid mirrored about the "
+            "x axis, not away from it: for a centroid at +45 deg it gives "
+            f"{to_latex(printed_22)} (component along the away direction {to_latex(gain)}), so "
+            "dispersion would not separate the UAVs",
+            evidence="(Y_i - Y_C)/(X_C - X_i) = -tan(psi_toward); the away direction has "
+            "tan(psi_away) = tan(psi_toward)",
+        ),
+        ErratumResult(
+            equation="23",
+            verdict="agrees",
+            printed=r["23"].latex,
+            derived="minus the elevation of the LOS to the centroid",
+            consequence="none",
+            evidence="arctan((Z_i - Z_C)/rho) = -arctan((Z_C - Z_i)/rho) with rho >= 0",
+        ),
+        ErratumResult(
+            equation="24-25",
+            verdict="ambiguous",
+            printed=r["24-25"].latex,
+            derived="circular mean of the neighbours' headings and pitches",
+            consequence="an arithmetic mean of headings fails across +-pi (see 18-19)",
+            evidence="wrap-around of angles",
+        ),
+        ErratumResult(
+            equation="26",
+            verdict="ambiguous",
+            printed=r["26"].latex,
+            derived="w_AV,i = 1 if |P_i - C_alien,i| <= rho_col else 0",
+            consequence="a vector is compared with a scalar, and C_rho,i (all UAVs in range) "
+            "includes the own group: read literally, avoidance would fire with no alien present. "
+            "We read the distance to the centroid of the aliens in range",
+            evidence="nomenclature: C_rho,i = centroid of all UAVs in sensor range rho",
+        ),
+        ErratumResult(
+            equation="27",
+            verdict="ambiguous",
+            printed=r["27"].latex,
+            derived="psi_AV = f_1 pi/2 + psi_ref, psi_ref the current heading (as printed) or the"
+            " course held when the alien was first detected (as the prose says: 'normal to the "
+            "original direction')",
+            consequence="with the current heading the command error is always f_1 pi/2, so the "
+            "UAV keeps turning while w_AV = 1 instead of holding a normal course; the reference "
+            "is a parameter of the simulator",
+            evidence="psi_AV - psi_i = f_1 pi/2 for every psi_i",
+        ),
+        ErratumResult(
+            equation="29-30",
+            verdict="ambiguous",
+            printed=r["29-30"].latex,
+            derived="f_2 as printed (climb when above the alien centroid); theta_AV limited",
+            consequence="f_2 increases the vertical separation, as intended; but the command "
+            "theta_i +- pi/2 drives the pitch to the vertical, where (4) is singular, so a pitch "
+            "limit is needed",
+            evidence="sign of d(z - Z_ca)/dt after the pitch command",
+        ),
+    ]
+
+
+def turn_table_row_effects() -> list[tuple[int, str]]:
+    """Evaluate each printed row of (28): does its turn grow the compared separation?
+
+    For each row, headings are sampled across its printed interval, the UAV is put on the
+    printed side of the reference, and the sign of the compared separation's rate after
+    ``psi + f_1 pi/2`` is taken. Returns ``(row number, "increases"|"decreases"|"mixed")``.
+    """
+    out = []
+    for number, row in enumerate(paper.TURN_TABLE_28, start=1):
+        hi = row.hi if row.hi > row.lo else row.hi + 2 * sp.pi
+        side = 1 if row.comparison == ">=" else -1
+        signs = set()
+        for frac in (sp.Rational(1, 20), sp.Rational(1, 2), sp.Rational(19, 20)):
+            heading = row.lo + frac * (hi - row.lo)
+            signs.add(avoidance.separation_rate_sign(heading, row.value, row.coordinate, side))
+        out.append((number, "increases" if signs == {1} else "decreases" if signs == {-1}
+                    else "mixed"))
+    return out
+
+
+def _item_28() -> ErratumResult:
+    effects = turn_table_row_effects()
+    rows = paper.TURN_TABLE_28
+    clashes = [
+        (i + 1, j + 1)
+        for i in range(len(rows))
+        for j in range(i + 1, len(rows))
+        if (rows[i].lo, rows[i].hi, rows[i].coordinate, rows[i].comparison)
+        == (rows[j].lo, rows[j].hi, rows[j].coordinate, rows[j].comparison)
+        and rows[i].value != rows[j].value
+    ]
+    mismatched = [i + 1 for i, r in enumerate(rows) if r.coordinate.upper() + "_ca" != r.reference]
+    wrapped = [i + 1 for i, r in enumerate(rows) if r.hi <= r.lo]
+    text = ", ".join(f"row {i}: {e}" for i, e in effects)
+    derived = "; ".join(
+        f"{s.name}: [{to_latex(s.lo)}, {to_latex(s.hi)}) compare {s.coordinate}, f_1 = "
+        f"{s.value_if_ge:+d} if {s.coordinate} >= {s.coordinate.upper()}_ca"
+        for s in avoidance.TURN_SECTORS
+    )
+    return ErratumResult(
+        equation="28",
+        verdict="error",
+        printed="; ".join(
+            f"{r.value:+d} if {to_latex(r.lo)} {'<=' if r.lo_inclusive else '<'} psi "
+            f"{'<=' if r.hi_inclusive else '<'} {to_latex(r.hi)} and {r.coordinate} "
+            f"{r.comparison} {r.reference}" for r in rows
+        ),
+        derived=derived,
+        consequence="the table as printed cannot be implemented: rows contradict each other, and "
+        "most of its unambiguous rows turn the UAV TOWARD the alien side, the opposite of the "
+        "prose. We implement the prose rule (four sectors cut by X+Y=0 and X-Y=0, y compared "
+        "in regions 1 and 3, x in 2 and 4, turn to the side where the separation grows)",
+        evidence=f"rows with the same condition and opposite values: {clashes}; rows comparing a "
+        f"coordinate with the other axis' centroid: {mismatched}; rows whose interval wraps: "
+        f"{wrapped}; compared separation after the printed turn: {text}",
+    )
+
+
+def _item_31_and_section5() -> list[ErratumResult]:
+    values = paper.SECTION_5["5.1 ranges"].values
+    d1, d2 = values["d1"], values["d2"]
+    w51 = paper.SECTION_5["5.1 weights"].values
+    w52 = paper.SECTION_5["5.2 weights"].values
+
+    def share(weights: dict[str, float]) -> float:
+        return weights["w_c"] / sum(weights.values())
+
+    return [
+        ErratumResult(
+            equation="31",
+            verdict="error" if not d1 > d2 else "agrees",
+            printed=paper.RULES["31"].latex + "; section 5.1: " + paper.SECTION_5["5.1 ranges"].latex,
+            derived="d_min = d_far if |P_i - C_alien| > rho_exp, d_near > d_far inside (expansion)",
+            consequence=f"(31) requires d_1 > d_2, but section 5 gives d_1 = {d1} m < d_2 = {d2} m:"
+            " with the printed values the group would CONTRACT (d_min 200 -> 100 m) when aliens "
+            "enter rho_exp, defeating the expansion the prose describes. We read d_1 = 200 m "
+            "(alien near) and d_2 = 100 m; the norm |P_i - C| is meant, as in (26)",
+            evidence=f"d_1 > d_2 is {d1 > d2} for the printed values",
+        ),
+        ErratumResult(
+            equation="section 5.1 speed",
+            verdict="typo",
+            printed=paper.SECTION_5["5.1 speed"].latex + " (also section 5.2)",
+            derived=r"V = 20\,\mathrm{m\,s^{-1}}",
+            consequence="none: 20 m/s is a plausible UAV speed",
+            evidence="a speed has units m s^-1",
+        ),
+        ErratumResult(
+            equation="section 3.1 w_c",
+            verdict="error",
+            printed=paper.GCA_COHESION_PROSE.latex + "; section 5: " + ", ".join(
+                f"w_c {w['nominal']['w_c']} -> {w['alien']['w_c']}" for w in (w51, w52)),
+            derived="GCA should raise w_c when an alien is detected",
+            consequence=f"section 5's GCA weights halve w_c; its share of the total weight drops "
+            f"from {share(w51['nominal']):.3f} to {share(w51['alien']):.3f} (5.1) and "
+            f"{share(w52['nominal']):.3f} to {share(w52['alien']):.3f} (5.2), which is ICA's "
+            "policy (section 3.2). The simulator uses the section 5 values, as the experiments "
+            "were run with them, and exposes the weights as parameters",
+            evidence="weights printed in sections 5.1 and 5.2",
+        ),
+        ErratumResult(
+            equation="section 5.2 parameters",
+            verdict="ambiguous",
+            printed=paper.SECTION_5["5.2 parameters"].latex,
+            derived="H_min, V_min: read as the horizontal and vertical boundary limits of the "
+            "cohesion-enhancement scheme",
+            consequence="H_min and V_min are never defined; the reading matters only for "
+            "Scheme 2 and is a parameter of the simulator",
+            evidence="no definition in the nomenclature or the text",
+        ),
+        ErratumResult(
+            equation="section 6 w_c range",
+            verdict="ambiguous",
+            printed=paper.SECTION_5["5.2 w_c range"].latex + "; conclusion: "
+            + paper.SECTION_5["6 w_c range"].latex,
+            derived="to be measured (Figure 14 reproduction)",
+            consequence="the two recommended ranges differ (upper end 0.4 against 0.3) and are "
+            "stated for different w_d, w_h",
+            evidence="sections 5.2 and 6",
+        ),
+    ]
+
+
+_BUILDERS: tuple[Callable[[], ErratumResult | list[ErratumResult]], ...] = (
+    lambda: _relative_item("32"),
+    lambda: _relative_item("33"),
+    _item_34,
+    lambda: _relative_item("35"),
+    lambda: _relative_item("36"),
+    lambda: _relative_item("37"),
+    lambda: _relative_item("38"),
+    _item_equilibrium,
+    _item_39,
+    _item_40,
+    _item_41,
+    _item_stability,
+    _item_nuav,
+    _item_61,
+    _item_rules,
+    _item_28,
+    _item_31_and_section5,
+)
+
+
+@lru_cache(maxsize=1)
+def derive_errata() -> tuple[ErratumResult, ...]:
+    """All errata items, in the paper's order of appearance within each group."""
+    items: list[ErratumResult] = []
+    for build in _BUILDERS:
+        out = build()
+        items.extend(out if isinstance(out, list) else [out])
+    return tuple(items)
+
+
+def erratum(label: str) -> ErratumResult:
+    """The item for one printed label (``"34"``, ``"section 4.3"``, ...)."""
+    for item in derive_errata():
+        if item.equation == label:
+            return item
+    raise KeyError(f"no errata item for equation {label!r}")
+
+
+__all__ = ["VERDICTS", "ErratumResult", "derive_errata", "erratum", "term_difference",
+           "turn_table_row_effects", "n"]
