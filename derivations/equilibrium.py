@@ -15,10 +15,10 @@ from derivations import agent
 from derivations.relative import DerivationStep, close_loop, derive_relative_model, equal_uavs
 from derivations.symbols import (
     STATE,
-    R,
-    V,
     V1,
     V2,
+    R,
+    V,
     dphi,
     dpsi1,
     dpsi2,

@@ -28,12 +28,12 @@ from derivations import avoidance, nuav, paper
 from derivations.equilibrium import derive_circular_equilibrium
 from derivations.linearize import derive_linearization
 from derivations.relative import derive_relative_model
-from derivations.routh import positive_for, routh_array, coefficients_of
+from derivations.routh import coefficients_of, positive_for, routh_array
 from derivations.symbols import (
-    R,
-    V,
     V1,
     V2,
+    R,
+    V,
     b,
     dpsi1,
     dpsi2,
@@ -193,7 +193,7 @@ def _item_40() -> ErratumResult:
     eq = derive_circular_equilibrium().equal()
     abbrev = {s: v.subs(R, eq.separation) for s, v in paper.ABBREVIATIONS.items()}
     printed = [sp.simplify(e.subs(abbrev)) for e in paper.EIGENVALUES_40.expr]
-    derived = [sp.simplify(e) for e in lin.eigenvalues]
+    derived = list(lin.eigenvalues)
     missing = list(derived)
     for p in printed:
         for d in missing:
@@ -202,7 +202,7 @@ def _item_40() -> ErratumResult:
                 break
     halved = [sp.simplify(-k / (2 * V) + s * (p + k / (2 * V)) / 2) for s, p in
               ((1, printed[2]), (-1, printed[3]))]
-    vertical = [m for m in lin.modes if m.plane == "vertical" and len(m.eigenvalues) == 2][0]
+    vertical = next(m for m in lin.modes if m.plane == "vertical" and len(m.eigenvalues) == 2)
     ok = all(any(sp.simplify(h - v) == 0 for v in vertical.eigenvalues) for h in halved)
     if not ok:
         raise AssertionError("(40): halving the printed root does not give the vertical pair")
@@ -557,7 +557,9 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ErratumResult(
             equation="31",
             verdict="error" if not d1 > d2 else "agrees",
-            printed=paper.RULES["31"].latex + "; section 5.1: " + paper.SECTION_5["5.1 ranges"].latex,
+            printed=paper.RULES["31"].latex
+            + "; section 5.1: "
+            + paper.SECTION_5["5.1 ranges"].latex,
             derived="d_min = d_far if |P_i - C_alien| > rho_exp, d_near > d_far inside (expansion)",
             consequence=f"(31) requires d_1 > d_2, but section 5 gives d_1 = {d1} m < d_2 = {d2} m:"
             " with the printed values the group would CONTRACT (d_min 200 -> 100 m) when aliens "
@@ -648,5 +650,12 @@ def erratum(label: str) -> ErratumResult:
     raise KeyError(f"no errata item for equation {label!r}")
 
 
-__all__ = ["VERDICTS", "ErratumResult", "derive_errata", "erratum", "term_difference",
-           "turn_table_row_effects", "n"]
+__all__ = [
+    "VERDICTS",
+    "ErratumResult",
+    "derive_errata",
+    "erratum",
+    "n",
+    "term_difference",
+    "turn_table_row_effects",
+]

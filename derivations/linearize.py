@@ -12,7 +12,7 @@ import sympy as sp
 from derivations.equilibrium import derive_circular_equilibrium, derive_load_limited_equilibrium
 from derivations.relative import close_loop, derive_relative_model, equal_uavs
 from derivations.routh import RouthResult, coefficients_of, hurwitz_minors, routh_array
-from derivations.symbols import STATE, V, V1, b, eta_H_max, k, k1, lam
+from derivations.symbols import STATE, V1, V, b, eta_H_max, k, k1, lam
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from derivations.symbols import R, V, V1, V2, k, n, psi, psi1, psi2, theta, theta1, theta2
+from derivations.symbols import V1, V2, R, V, k, n, psi, psi1, psi2, theta, theta1, theta2
 
 
 @dataclass(frozen=True)
@@ -129,7 +129,12 @@ ABBREVIATIONS = {a1: V, a2: 2 * V / R**2, a3: k / V, a4: V / R}
 EIGENVALUES_40 = PrintedItem(
     "40",
     r"\lambda = -a_3, -a_3, -\tfrac12 a_3 \pm \sqrt{a_3^2 - 8 a_3 a_4}",
-    sp.Tuple(-a3, -a3, -a3 / 2 + sp.sqrt(a3**2 - 8 * a3 * a4), -a3 / 2 - sp.sqrt(a3**2 - 8 * a3 * a4)),
+    sp.Tuple(
+        -a3,
+        -a3,
+        -a3 / 2 + sp.sqrt(a3**2 - 8 * a3 * a4),
+        -a3 / 2 - sp.sqrt(a3**2 - 8 * a3 * a4),
+    ),
 )
 
 IDENTITIES_41 = PrintedItem(

@@ -25,10 +25,10 @@ from derivations import agent
 from derivations.symbols import (
     PARAMS,
     STATE,
-    R,
-    V,
     V1,
     V2,
+    R,
+    V,
     dpsi1,
     dpsi2,
     k,
@@ -239,7 +239,7 @@ def close_loop(
 
 @lru_cache(maxsize=1)
 def derive_relative_model() -> RelativeModelResult:
-    """The closed-loop two-UAV relative model with the linear pursuit law; see :func:`close_loop`."""
+    """The closed-loop two-UAV relative model with the linear pursuit law (:func:`close_loop`)."""
     return close_loop()
 
 

@@ -14,6 +14,7 @@ the second, independent form of the same criterion used in the tests.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -56,7 +57,7 @@ class RouthResult:
         polynomial, roots on the imaginary axis are not counted.
         """
         signs = [_limit_sign(c) for c in self.first_column]
-        return sum(1 for a, b in zip(signs, signs[1:], strict=False) if a != b)
+        return sum(1 for a, b in itertools.pairwise(signs) if a != b)
 
     def is_hurwitz(self) -> bool:
         """True when every root has a negative real part (numeric coefficients only)."""

@@ -1,0 +1,1 @@
+"""Numeric side of swarmstab: the SymPy-to-NumPy bridge, evaluations and the CLI."""

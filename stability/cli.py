@@ -1,0 +1,148 @@
+"""The ``swarmstab`` command: the one composition root of the project.
+
+Subcommands import what they need lazily, so ``swarmstab --help`` is instant. Bad input gets
+one error line on stderr and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import textwrap
+from collections.abc import Sequence
+
+from stability.errors import InputError, require_positive_finite
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _positive(name: str):
+    def parse(text: str) -> float:
+        try:
+            return require_positive_finite(name, text)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = name
+    return parse
+
+
+def _cmd_derive(args: argparse.Namespace) -> int:
+    import sympy as sp
+
+    from derivations.summary import derived_objects
+    from derivations.symbols import to_latex
+
+    section = None
+    for obj in derived_objects():
+        if obj.section != section:
+            section = obj.section
+            print(f"\n== {section} ==")
+        if args.latex:
+            print(f"{obj.name}: {to_latex(obj.expr)}")
+        else:
+            body = sp.pretty(obj.expr, use_unicode=False, wrap_line=False)
+            if "\n" in body:
+                print(f"{obj.name}:\n{textwrap.indent(body, '    ')}")
+            else:
+                print(f"{obj.name}: {body}")
+    return 0
+
+
+def _cmd_eigen(args: argparse.Namespace) -> int:
+    from stability.eigen import EigenParams, evaluate_eigen
+
+    result = evaluate_eigen(
+        EigenParams(V=args.speed, k=args.gain, w_c=args.weight, eta_H_max=args.eta_max)
+    )
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2, allow_nan=False))
+        return 0
+    print(f"speed V = {result.speed:g} m/s, gain k = {result.gain:g}, weight w_c = "
+          f"{result.weight:g} (effective gain {result.effective_gain:g})")
+    if result.eta_max is not None:
+        state = "saturated: load-limited family at Delta_phi = pi" if result.saturated else (
+            "not active")
+        print(f"load-factor limit eta_H_max = {result.eta_max:g} m/s^2 ({state})")
+    print(f"separation R0     = {result.R0:.6g} m")
+    print(f"circle radius     = {result.circle_radius:.6g} m")
+    print(f"turn rate         = {result.turn_rate:.6g} rad/s")
+    print(f"{'eigenvalue':>30}  {'damping':>9}  {'w_n (rad/s)':>12}")
+    for (re, im), zeta, wn in zip(result.eigenvalues, result.damping, result.natural_frequency,
+                                  strict=True):
+        z = "-" if zeta is None else f"{zeta:.6f}"
+        print(f"{re:>14.6g} {im:+14.6g}j  {z:>9}  {wn:>12.6g}")
+    verdict = "asymptotically stable" if result.stable else (
+        "marginal (linearisation undecided)" if result.marginal else "unstable")
+    print(f"stability: {verdict}; |closed form - numpy.linalg.eig| <= {result.max_abs_error:.2e}")
+    return 0
+
+
+def _cmd_errata(args: argparse.Namespace) -> int:
+    from derivations.errata import derive_errata
+
+    items = derive_errata()
+    if args.json:
+        print(json.dumps([e.as_dict() for e in items], indent=2))
+        return 0
+    counts: dict[str, int] = {}
+    for e in items:
+        counts[e.verdict] = counts.get(e.verdict, 0) + 1
+        print(f"({e.equation}) {e.verdict.upper()}")
+        for label, text in (("consequence", e.consequence), ("evidence", e.evidence)):
+            wrapped = textwrap.fill(text, width=96, initial_indent=f"    {label}: ",
+                                    subsequent_indent="        ")
+            print(wrapped)
+    print("\n" + ", ".join(f"{v}: {c}" for v, c in sorted(counts.items())))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``swarmstab`` command."""
+    parser = _Parser(prog="swarmstab", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("derive", help="print the derived objects (relative model ... stability)")
+    p.add_argument("--latex", action="store_true", help="print LaTeX instead of text")
+    p.set_defaults(run=_cmd_derive)
+
+    p = sub.add_parser("eigen", help="equilibrium and eigenvalue/damping table at (V, k)")
+    p.add_argument("--speed", type=_positive("speed"), required=True, help="speed V (m/s)")
+    p.add_argument("--gain", type=_positive("gain"), required=True, help="pursuit gain k")
+    p.add_argument("--weight", type=_positive("weight"), default=1.0,
+                   help="cohesion rule weight w_c (effective gain w_c k; default 1)")
+    p.add_argument("--eta-max", type=_positive("eta_max"), default=None,
+                   help="horizontal load-factor limit eta_H_max (m/s^2)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=_cmd_eigen)
+
+    p = sub.add_parser("errata", help="the paper's printed equations against the derivation")
+    p.add_argument("--json", action="store_true", help="print a JSON list")
+    p.set_defaults(run=_cmd_errata)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``swarmstab`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args))
+    except InputError as exc:
+        print(f"swarmstab {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("swarmstab: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,84 @@
+"""The one bridge from SymPy to numbers: cached ``lambdify(..., cse=True)`` of derived objects.
+
+Every numeric evaluation of a derived equation goes through this module; nothing here
+re-types an equation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from derivations.equilibrium import derive_circular_equilibrium, derive_load_limited_equilibrium
+from derivations.linearize import derive_linearization, derive_load_limited_linearization
+from derivations.relative import close_loop, derive_relative_model, equal_uavs
+from derivations.symbols import PARAMS, STATE, V, dphi, eta_H_max, k
+
+ArrayFn = Callable[..., np.ndarray]
+
+
+def _vector_fn(args: tuple, expr: sp.Matrix) -> ArrayFn:
+    fn = sp.lambdify(args, expr, modules="numpy", cse=True)
+
+    def call(*values: object) -> np.ndarray:
+        return np.asarray(fn(*values), dtype=float).reshape(expr.shape).squeeze()
+
+    return call
+
+
+@lru_cache(maxsize=1)
+def relative_rhs() -> ArrayFn:
+    """``f(state, params) -> rates`` of the derived two-UAV relative model (6 states)."""
+    return _vector_fn((STATE, PARAMS), derive_relative_model().rhs)
+
+
+@lru_cache(maxsize=1)
+def relative_jacobian() -> ArrayFn:
+    """``J(state, params)``: the symbolic Jacobian of the relative model, lambdified."""
+    rhs = derive_relative_model().rhs
+    return _vector_fn((STATE, PARAMS), rhs.jacobian(sp.Matrix(STATE)))
+
+
+@lru_cache(maxsize=1)
+def saturated_rhs() -> ArrayFn:
+    """``f(state, V, k, eta_H_max)``: identical UAVs with both horizontal laws saturated."""
+    return _vector_fn((STATE, V, k, eta_H_max), equal_uavs(close_loop(eta_H_max, eta_H_max).rhs))
+
+
+@lru_cache(maxsize=1)
+def saturated_jacobian() -> ArrayFn:
+    """Jacobian of :func:`saturated_rhs`, lambdified."""
+    rhs = equal_uavs(close_loop(eta_H_max, eta_H_max).rhs)
+    return _vector_fn((STATE, V, k, eta_H_max), rhs.jacobian(sp.Matrix(STATE)))
+
+
+@lru_cache(maxsize=2)
+def equilibrium_point(direction: str = "counter-clockwise") -> ArrayFn:
+    """``x0(V, k)``: the circular equilibrium of identical UAVs."""
+    eq = derive_circular_equilibrium(direction).equal()
+    return _vector_fn((V, k), sp.Matrix([eq.point[s] for s in STATE]))
+
+
+@lru_cache(maxsize=1)
+def load_limited_point() -> ArrayFn:
+    """``x0(V, k, eta_H_max, Delta_phi)`` on the saturated family."""
+    fam = derive_load_limited_equilibrium().family
+    return _vector_fn((V, k, eta_H_max, dphi), sp.Matrix([fam[s] for s in STATE]))
+
+
+@lru_cache(maxsize=1)
+def closed_form_eigenvalues() -> Callable[[float, float], np.ndarray]:
+    """``lambda(V, k)``: the six closed-form eigenvalues (complex)."""
+    fn = sp.lambdify((V, k), list(derive_linearization().eigenvalues), modules="numpy", cse=True)
+    return lambda v, g: np.asarray(fn(v, g), dtype=complex)
+
+
+@lru_cache(maxsize=1)
+def load_limited_eigenvalues() -> Callable[..., np.ndarray]:
+    """``lambda(V, k, eta_H_max, Delta_phi)`` on the saturated family (complex)."""
+    eig = list(derive_load_limited_linearization().eigenvalues)
+    fn = sp.lambdify((V, k, eta_H_max, dphi), eig, modules="numpy", cse=True)
+    return lambda *a: np.asarray(fn(*(complex(x) for x in a)), dtype=complex)
