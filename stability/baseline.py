@@ -1,0 +1,170 @@
+"""A straightforward per-run, per-UAV Python-loop implementation of one simulator step.
+
+It is the performance baseline of ``swarmstab bench`` and, in the tests, a second
+implementation of the same rules that the vectorised simulator must reproduce. It follows
+the same readings (atan2, circular means, the sector turn rule, the norm in (26) and (31)).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stability.avoidance import sector_table
+from stability.rules import hashed_scores
+from stability.scenario import Weights
+from stability.swarm import StepContext, SwarmModel
+
+TWO_PI = 2 * math.pi
+
+
+def _wrap(a: float) -> float:
+    a = (a + math.pi) % TWO_PI - math.pi
+    return math.pi if a == -math.pi else a
+
+
+def _angles(dx: float, dy: float, dz: float) -> tuple[float, float]:
+    return math.atan2(dy, dx), math.atan2(dz, math.hypot(dx, dy))
+
+
+def _f1(heading: float, rx: float, ry: float) -> float:
+    lo, axis, value = sector_table()
+    h = (heading - lo[0]) % TWO_PI + lo[0]
+    s = 0
+    for q in range(len(lo)):
+        if h >= lo[q]:
+            s = q
+    off = rx if axis[s] == 0 else ry
+    return float(value[s]) if off >= 0 else -float(value[s])
+
+
+def _commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int) -> list[tuple[float, float]]:
+    sc = m.sc
+    N = m.N
+    base = run * N
+    out = []
+    wn = [sc.weights.w_c, sc.weights.w_f, sc.weights.w_h, sc.weights.w_d, sc.weights.w_a,
+          sc.weights.w_av]
+    aw = sc.alien_weights
+    wa = [sc.ica_w_c if sc.avoidance == "ica" else aw.w_c, aw.w_f, aw.w_h, aw.w_d, aw.w_a,
+          aw.w_av]
+    tmax = math.radians(sc.theta_max_deg)
+    for i in range(N):
+        gi = base + i
+        px, py, pz, psi, theta = (float(v) for v in X[gi])
+        nb, al = [], []
+        for j in range(N):
+            if j == i:
+                continue
+            gj = base + j
+            d = [X[gj, c] + ctx.noise[gj, c] - X[gi, c] for c in range(3)]
+            dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+            if dist > sc.rho:
+                continue
+            (nb if m.group[gi] == m.group[gj] else al).append((j, d, dist))
+
+        def centroid(items: list) -> list[float]:
+            return [sum(it[1][c] for it in items) / len(items) for c in range(3)]
+
+        own = centroid(nb) if nb else [0.0, 0.0, 0.0]
+        alien = bool(al) and sc.avoidance != "none"
+        a_off = centroid(al) if al else [0.0, 0.0, 0.0]
+        a_dist = math.sqrt(sum(v * v for v in a_off))
+        if sc.avoid_reference == "original":
+            pref, tref = float(ctx.psi_ref[gi]), float(ctx.theta_ref[gi])
+        else:
+            pref, tref = psi, theta
+        w_av = 1.0 if alien and a_dist <= sc.collision_range else 0.0
+        if sc.scheme == "conflict-free":
+            f = len(nb) / (len(nb) + 1.0)
+            ref = [own[0] * f, own[1] * f, own[2] * f]
+        else:
+            ref = [0.0, 0.0, 0.0]
+        f1 = _f1(pref, ref[0] - a_off[0], ref[1] - a_off[1])
+        f2 = 1.0 if ref[2] >= a_off[2] else -1.0
+        psi_av = _wrap(pref + f1 * math.pi / 2)
+        th_av = min(max(tref + f2 * math.pi / 2, -tmax), tmax) if m.vertical else 0.0
+        boost = False
+        if sc.avoidance == "gca" and sc.scheme == "cohesion-enhancement" and alien and nb:
+            if math.hypot(own[0], own[1]) > sc.boundary_h or abs(own[2]) > sc.boundary_v:
+                boost, w_av = True, 0.0
+        dmin = sc.d_min
+        if sc.avoidance == "ica":
+            dmin = sc.d1 if (alien and a_dist <= sc.expansion_range) else sc.d2
+        close = [it for it in nb if it[2] < dmin]
+        W = list(wa if alien else wn)
+        if boost:
+            W[0] = sc.w_c_boost
+        targets = []
+        if nb:
+            targets.append((W[0], *_angles(*own)))
+            nearest = min(nb, key=lambda it: (it[2], it[0]))
+            keys = np.full(len(nb), ctx.keys[gi], dtype=np.uint64)
+            labels = np.array([it[0] for it in nb], dtype=np.uint64)
+            scores = hashed_scores(keys, labels)
+            rnd = min(zip(scores, nb, strict=True), key=lambda z: (z[0], z[1][0]))[1]
+            pn, tn = _angles(*nearest[1])
+            pr, tr = _angles(*rnd[1])
+            s, c = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
+            pf = pn if math.hypot(s, c) < 1e-12 else math.atan2(s, c)
+            targets.append((W[1], pf, 0.5 * (tn + tr)))
+            sa = sum(math.sin(X[base + it[0], 3]) for it in nb)
+            ca = sum(math.cos(X[base + it[0], 3]) for it in nb)
+            pa = psi if math.hypot(sa, ca) < 1e-12 else math.atan2(sa, ca)
+            targets.append((W[4], pa, sum(X[base + it[0], 4] for it in nb) / len(nb)))
+        h = m.home[gi]
+        targets.append((W[2], *_angles(h[0] - px, h[1] - py, h[2] - pz)))
+        if close:
+            c_off = centroid(close)
+            targets.append((W[3], *_angles(-c_off[0], -c_off[1], -c_off[2])))
+        dpsi = W[5] * w_av * _wrap(psi_av - psi)
+        dth = W[5] * w_av * (th_av - theta)
+        for w, p_r, t_r in targets:
+            dpsi += w * _wrap(p_r - psi)
+            dth += w * (min(max(t_r, -tmax), tmax) - theta)
+        if not m.vertical:
+            dth = 0.0
+        eta_H = min(max(sc.k * dpsi, -sc.eta_H_max), sc.eta_H_max)
+        eta_V = min(max(sc.k * dth, -sc.eta_V_max), sc.eta_V_max)
+        out.append((eta_H, eta_V))
+    return out
+
+
+def _rates(m: SwarmModel, X: np.ndarray, ctx: StepContext, runs: range) -> np.ndarray:
+    V = m.sc.V
+    out = np.zeros_like(X)
+    for b in runs:
+        for i, (eh, ev) in enumerate(_commands(m, X, ctx, b)):
+            g = b * m.N + i
+            psi, theta = X[g, 3], X[g, 4]
+            ct = math.cos(theta)
+            out[g] = (V * ct * math.cos(psi), V * ct * math.sin(psi), V * math.sin(theta),
+                      eh / (V * ct), ev / V)
+    return out
+
+
+def baseline_step(m: SwarmModel, X: np.ndarray, ctx: StepContext,
+                  runs: range | None = None) -> np.ndarray:
+    """One RK4 step with the rules evaluated at every stage, run by run, UAV by UAV.
+
+    ``runs`` limits the work to some runs (the benchmark times a subset); the others are
+    returned unchanged.
+    """
+    runs = range(m.B) if runs is None else runs
+    dt = m.sc.dt
+    k1 = _rates(m, X, ctx, runs)
+    k2 = _rates(m, X + 0.5 * dt * k1, ctx, runs)
+    k3 = _rates(m, X + 0.5 * dt * k2, ctx, runs)
+    k4 = _rates(m, X + dt * k3, ctx, runs)
+    Y = X + (dt / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
+    for b in runs:
+        for i in range(m.N):
+            g = b * m.N + i
+            Y[g, 3] = _wrap(Y[g, 3])
+            Y[g, 4] = min(max(Y[g, 4], -math.radians(m.sc.theta_max_deg)),
+                          math.radians(m.sc.theta_max_deg))
+    return Y
+
+
+__all__ = ["Weights", "baseline_step"]

@@ -1,0 +1,65 @@
+"""Directed neighbour pairs of a batch of swarms: all pairs for small swarms, a k-d tree
+(``scipy.spatial.cKDTree``, ndarray output) for large ones.
+
+Pairs are flat indices ``I -> J`` into the ``(B * N)`` UAVs of a batch and never cross runs.
+A list is built once per integrator step with a cut-off that covers every range the rules
+use plus the largest possible change within the step (Verlet skin), so that filtering by the
+exact distance at each RK4 stage misses no pair.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+@dataclass(frozen=True)
+class PairList:
+    """Directed pairs ``I[p] -> J[p]`` (flat UAV indices), sorted by ``I`` then ``J``."""
+
+    I: np.ndarray
+    J: np.ndarray
+
+
+@lru_cache(maxsize=16)
+def all_pairs(runs: int, n: int) -> PairList:
+    """Every ordered pair ``i != j`` inside each run (cached: it depends on the shape only)."""
+    i, j = np.nonzero(~np.eye(n, dtype=bool))
+    offsets = (np.arange(runs) * n)[:, None]
+    I = (offsets + i[None, :]).ravel()
+    J = (offsets + j[None, :]).ravel()
+    I.setflags(write=False)
+    J.setflags(write=False)
+    return PairList(I, J)
+
+
+def kdtree_pairs(positions: np.ndarray, cutoff: float) -> PairList:
+    """Pairs closer than ``cutoff`` for positions of shape ``(B, N, 3)``, one tree per run."""
+    runs, n, _ = positions.shape
+    Is, Js = [], []
+    for b in range(runs):
+        tree = cKDTree(positions[b])
+        undirected = tree.query_pairs(cutoff, output_type="ndarray")
+        if len(undirected) == 0:
+            continue
+        i = np.concatenate([undirected[:, 0], undirected[:, 1]])
+        j = np.concatenate([undirected[:, 1], undirected[:, 0]])
+        order = np.lexsort((j, i))
+        Is.append(i[order] + b * n)
+        Js.append(j[order] + b * n)
+    if not Is:
+        empty = np.zeros(0, dtype=np.int64)
+        return PairList(empty, empty)
+    return PairList(np.concatenate(Is).astype(np.int64), np.concatenate(Js).astype(np.int64))
+
+
+def uses_kdtree(n: int, mode: str, dense_limit: int) -> bool:
+    """Whether a swarm of ``n`` UAVs per run searches with a k-d tree."""
+    if mode == "kdtree":
+        return True
+    if mode == "all-pairs":
+        return False
+    return n > dense_limit

@@ -1,0 +1,152 @@
+"""The five rules (12)-(25) evaluated for every UAV of a batch at once, on a pair list.
+
+Every function works on flat arrays over the ``M = B * N`` UAVs of a batch and on the
+perceived directed pairs of :class:`Perception`; sums over neighbours are ``np.bincount``
+segment sums, so the cost is linear in the number of pairs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stability.angles import circular_mean, direction_angles
+
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+@dataclass(frozen=True)
+class Perception:
+    """What each UAV senses at one evaluation.
+
+    Attributes
+    ----------
+    I, J
+        Directed pairs ``I -> J`` whose perceived distance is within the sensing range.
+    D
+        Perceived offsets ``P_J + noise_J - P_I``, shape ``(pairs, 3)``.
+    dist
+        ``|D|``.
+    same
+        Whether ``J`` belongs to ``I``'s group.
+    size
+        Number of UAVs ``M``.
+    """
+
+    I: np.ndarray
+    J: np.ndarray
+    D: np.ndarray
+    dist: np.ndarray
+    same: np.ndarray
+    size: int
+
+
+def segment_sum(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """Sum ``values`` into ``size`` bins by ``index`` (in input order: deterministic)."""
+    return np.bincount(index, weights=values, minlength=size).astype(float, copy=False)
+
+
+def mean_offset(p: Perception, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Offset from each UAV to the centroid of its selected pairs, and their count.
+
+    UAVs with no selected pair get a zero offset and count 0.
+    """
+    idx = p.I[mask]
+    count = np.bincount(idx, minlength=p.size).astype(float)
+    offset = np.stack([segment_sum(idx, p.D[mask, c], p.size) for c in range(3)], axis=1)
+    np.divide(offset, count[:, None], out=offset, where=count[:, None] > 0)
+    return offset, count
+
+
+def _select_min(p: Perception, mask: np.ndarray, score: np.ndarray) -> np.ndarray:
+    """Per UAV, the selected pair of smallest ``score`` (ties: smallest ``J``); -1 if none."""
+    sel = np.nonzero(mask)[0]
+    best = np.full(p.size, np.inf)
+    np.minimum.at(best, p.I[sel], score[sel])
+    hit = sel[score[sel] == best[p.I[sel]]]
+    first_j = np.full(p.size, np.iinfo(np.int64).max)
+    np.minimum.at(first_j, p.I[hit], p.J[hit])
+    hit = hit[p.J[hit] == first_j[p.I[hit]]]
+    chosen = np.full(p.size, -1, dtype=np.int64)
+    chosen[p.I[hit]] = hit
+    return chosen
+
+
+def nearest_pair(p: Perception, mask: np.ndarray) -> np.ndarray:
+    """Index of the pair to the nearest selected neighbour of each UAV (-1 if none)."""
+    return _select_min(p, mask, p.dist)
+
+
+def hashed_scores(keys: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """SplitMix64 of ``key xor golden * target``: a per-(key, target) pseudo-random score.
+
+    Used to pick the random neighbour: the pick depends only on the UAV's drawn key and the
+    neighbour's label, not on the order in which pairs are evaluated.
+    """
+    with np.errstate(over="ignore"):
+        z = keys ^ (targets.astype(np.uint64) * _GOLDEN)
+        z = (z ^ (z >> np.uint64(30))) * _MIX1
+        z = (z ^ (z >> np.uint64(27))) * _MIX2
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(float)
+
+
+def random_pair(p: Perception, mask: np.ndarray, keys: np.ndarray, labels: np.ndarray
+                ) -> np.ndarray:
+    """Index of the pair to a random selected neighbour (-1 if none).
+
+    ``keys`` (uint64 per UAV) are drawn from the seeded stream at each redraw; ``labels``
+    (per UAV) name the neighbours independently of the batch layout.
+    """
+    score = hashed_scores(keys[p.I], labels[p.J])
+    return _select_min(p, mask, score)
+
+
+@dataclass(frozen=True)
+class RuleTargets:
+    """Required angles and activity of one rule for every UAV."""
+
+    psi: np.ndarray
+    theta: np.ndarray
+    active: np.ndarray
+
+
+def toward(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
+    """Pursue the point at ``offset``: (12)-(13), (20)-(21)."""
+    psi, theta = direction_angles(offset[:, 0], offset[:, 1], offset[:, 2])
+    return RuleTargets(psi, theta, active)
+
+
+def away(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
+    """Move away from the point at ``offset``: dispersion (22)-(23), atan2 reading."""
+    return toward(-offset, active)
+
+
+def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: np.ndarray
+              ) -> RuleTargets:
+    """(14)-(19): circular mean of the directions to the nearest and a random neighbour."""
+    active = nearest >= 0
+    if len(p.D) == 0:  # nobody in range: the rule is inactive
+        return RuleTargets(own_psi.copy(), np.zeros_like(own_psi), active)
+    n_idx = np.where(active, nearest, 0)
+    r_idx = np.where(random >= 0, random, n_idx)
+    psi_n, th_n = direction_angles(*p.D[n_idx].T)
+    psi_r, th_r = direction_angles(*p.D[r_idx].T)
+    psi = circular_mean(np.sin(psi_n) + np.sin(psi_r), np.cos(psi_n) + np.cos(psi_r), psi_n)
+    return RuleTargets(psi, 0.5 * (th_n + th_r), active)
+
+
+def alignment(p: Perception, mask: np.ndarray, psi: np.ndarray, theta: np.ndarray
+              ) -> RuleTargets:
+    """(24)-(25): circular mean heading and mean pitch of the neighbours."""
+    idx, j = p.I[mask], p.J[mask]
+    count = np.bincount(idx, minlength=p.size).astype(float)
+    s = segment_sum(idx, np.sin(psi[j]), p.size)
+    c = segment_sum(idx, np.cos(psi[j]), p.size)
+    t = segment_sum(idx, theta[j], p.size)
+    active = count > 0
+    mean_theta = np.divide(t, count, out=np.zeros(p.size), where=active)
+    return RuleTargets(circular_mean(s, c, psi), mean_theta, active)

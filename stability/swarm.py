@@ -1,0 +1,240 @@
+"""The nonlinear N-UAV swarm simulator (sections 2, 3 and 5 of the paper).
+
+It integrates the inertial per-UAV state ``(x, y, z, psi, theta)`` with the kinematics
+(1)-(5), the pursuit law (6)-(9) and the superposition (10)-(11) of the five rules and the
+avoidance rule; it never integrates the relative equations of section 4. Everything is
+vectorised over the UAVs and over a leading batch axis of independent runs.
+
+Integration is fixed-step RK4 with the rules evaluated at every stage (the faithful ODE), or
+``sampled`` (commands computed at the step start and held). Perceived-position noise, the
+following rule's random draw and the avoidance memory are held over a step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from stability.angles import wrap
+from stability.avoidance import avoidance_command
+from stability.errors import InputError
+from stability.neighbours import PairList, all_pairs, kdtree_pairs, uses_kdtree
+from stability.rules import (
+    Perception,
+    alignment,
+    away,
+    following,
+    mean_offset,
+    nearest_pair,
+    random_pair,
+    toward,
+)
+from stability.scenario import Scenario, Weights
+
+RULES = ("w_c", "w_f", "w_h", "w_d", "w_a")
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Static per-UAV arrays of a scenario (the same for every run of a batch)."""
+
+    n: int
+    group: np.ndarray  # (N,) group index
+    n_groups: int
+    home: np.ndarray  # (N, 3) homing signal source
+    course: np.ndarray  # (N, 2) original heading and pitch of the UAV's group (rad)
+
+
+def layout_of(sc: Scenario) -> Layout:
+    """Group membership, homing sources and original courses of ``sc``."""
+    group, home, course = [], [], []
+    for g_index, g in enumerate(sc.groups):
+        shift = (0.0, -sc.y_offset, -sc.z_offset) if g_index > 0 else (0.0, 0.0, 0.0)
+        h, p = np.radians(g.heading_deg), np.radians(g.pitch_deg if sc.dims == 3 else 0.0)
+        centre = np.array([g.x, g.y + shift[1], (g.z + shift[2]) if sc.dims == 3 else 0.0])
+        direction = np.array([np.cos(p) * np.cos(h), np.cos(p) * np.sin(h), np.sin(p)])
+        for _ in range(g.size):
+            group.append(g_index)
+            home.append(centre + g.home_distance * direction)
+            course.append((h, p))
+    return Layout(len(group), np.array(group), len(sc.groups), np.array(home), np.array(course))
+
+
+def initial_state(sc: Scenario, rng: np.random.Generator) -> np.ndarray:
+    """Draw one run's initial states, shape ``(N, 5)``, from the groups' recipes.
+
+    Positions are uniform in a disc (2D) or ball (3D) of radius ``spread`` with at least
+    ``min_spacing`` between UAVs of a group (rejection sampling).
+    """
+    rows = []
+    for g_index, g in enumerate(sc.groups):
+        shift_y = -sc.y_offset if g_index > 0 else 0.0
+        shift_z = -sc.z_offset if g_index > 0 else 0.0
+        centre = np.array([g.x, g.y + shift_y, g.z + shift_z if sc.dims == 3 else 0.0])
+        placed: list[np.ndarray] = []
+        tries = 0
+        while len(placed) < g.size:
+            tries += 1
+            if tries > 2000 * g.size:
+                raise InputError(f"group {g.name!r}: cannot place {g.size} UAVs "
+                                 f"{g.min_spacing} m apart within spread {g.spread} m")
+            u = rng.uniform(-1.0, 1.0, 3)
+            if sc.dims == 2:
+                u[2] = 0.0
+            if u @ u > 1.0:
+                continue
+            p = centre + g.spread * u
+            if all(np.linalg.norm(p - q) >= g.min_spacing for q in placed):
+                placed.append(p)
+        spread = np.radians(g.heading_spread_deg)
+        for p in placed:
+            psi = np.radians(g.heading_deg) + rng.uniform(-spread, spread)
+            theta = np.radians(g.pitch_deg) if sc.dims == 3 else 0.0
+            rows.append([p[0], p[1], p[2], psi, theta])
+    out = np.array(rows, dtype=float)
+    out[:, 3] = wrap(out[:, 3])
+    return out
+
+
+@dataclass
+class StepContext:
+    """Inputs held over one step: pairs, perceived-position noise, following keys, memory."""
+
+    pairs: PairList
+    noise: np.ndarray  # (M, 3)
+    keys: np.ndarray  # (M,) uint64
+    psi_ref: np.ndarray  # (M,) avoidance reference heading ('original')
+    theta_ref: np.ndarray
+    diagnostics: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def _weights_array(w: Weights) -> np.ndarray:
+    return np.array([w.w_c, w.w_f, w.w_h, w.w_d, w.w_a, w.w_av])
+
+
+class SwarmModel:
+    """Closed-loop rates of a batch of ``B`` runs of one scenario.
+
+    Parameters
+    ----------
+    scenario
+        The case.
+    runs
+        Batch size ``B``.
+    """
+
+    def __init__(self, scenario: Scenario, runs: int) -> None:
+        self.sc = scenario
+        self.layout = layout_of(scenario)
+        self.B, self.N = runs, self.layout.n
+        self.M = self.B * self.N
+        self.group = np.tile(self.layout.group, runs)
+        self.run = np.repeat(np.arange(runs), self.N)
+        self.label = np.tile(np.arange(self.N, dtype=np.uint64), runs)
+        self.home = np.tile(self.layout.home, (runs, 1))
+        self.vertical = scenario.dims == 3
+        self.theta_max = np.radians(scenario.theta_max_deg)
+        self.w_nominal = _weights_array(scenario.weights)
+        alien = scenario.alien_weights
+        if scenario.avoidance == "ica":
+            alien = Weights(**{**alien.__dict__, "w_c": scenario.ica_w_c})
+        self.w_alien = _weights_array(alien)
+        self.r_sense = max(scenario.rho, scenario.collision_range, scenario.expansion_range)
+        self.kdtree = uses_kdtree(self.N, scenario.neighbour_search, scenario.dense_limit)
+
+    # --- neighbour pairs -----------------------------------------------------------------
+    def pairs_for_step(self, X: np.ndarray, noise: np.ndarray) -> PairList:
+        """Pairs that can come within sensing range during the coming step."""
+        if not self.kdtree:
+            return all_pairs(self.B, self.N)
+        # within a step a pair's distance changes by at most 2 V dt; the perceived offset
+        # differs from the true one by at most |noise_J| <= sqrt(3) max |noise component|
+        skin = 2.0 * self.sc.V * self.sc.dt + np.sqrt(3.0) * float(np.max(np.abs(noise),
+                                                                           initial=0.0))
+        return kdtree_pairs(X[:, :3].reshape(self.B, self.N, 3), self.r_sense + skin + 1e-9)
+
+    # --- the rates ------------------------------------------------------------------------
+    def commands(self, X: np.ndarray, ctx: StepContext) -> tuple[np.ndarray, np.ndarray]:
+        """Horizontal and vertical accelerations ``(eta_H, eta_V)`` of every UAV."""
+        sc = self.sc
+        P, psi, theta = X[:, :3], X[:, 3], X[:, 4]
+        I, J = ctx.pairs.I, ctx.pairs.J
+        D = P[J] + ctx.noise[J] - P[I]
+        dist = np.sqrt(np.einsum("ij,ij->i", D, D))
+        keep = dist <= self.r_sense
+        I, J, D, dist = I[keep], J[keep], D[keep], dist[keep]
+        same = self.group[I] == self.group[J]
+        per = Perception(I, J, D, dist, same, self.M)
+        in_rho = dist <= sc.rho
+        nb = same & in_rho
+        own_off, own_n = mean_offset(per, nb)
+        alien_off, alien_n = mean_offset(per, ~same & in_rho)
+        if sc.avoid_reference == "original":
+            psi_ref, theta_ref = ctx.psi_ref, ctx.theta_ref
+        else:
+            psi_ref, theta_ref = psi, theta
+        av = avoidance_command(
+            mode=sc.avoidance, scheme=sc.scheme, positions=P, psi_ref=psi_ref,
+            theta_ref=theta_ref, alien_offset=alien_off, alien_count=alien_n,
+            own_offset=own_off, own_count=own_n, rho_col=sc.collision_range,
+            rho_exp=sc.expansion_range, d_min=sc.d_min, d1=sc.d1, d2=sc.d2,
+            boundary_h=sc.boundary_h, boundary_v=sc.boundary_v, theta_max=self.theta_max,
+            vertical=self.vertical,
+        )
+        close = nb & (dist < av.d_min[I])
+        disp_off, disp_n = mean_offset(per, close)
+        targets = (
+            toward(own_off, own_n > 0),
+            following(per, nearest_pair(per, nb), random_pair(per, nb, ctx.keys, self.label),
+                      psi),
+            toward(self.home - P, np.ones(self.M, dtype=bool)),
+            away(disp_off, disp_n > 0),
+            alignment(per, nb, psi, theta),
+        )
+        W = np.where(av.alien[:, None], self.w_alien, self.w_nominal)
+        W[:, 0] = np.where(av.boost, sc.w_c_boost, W[:, 0])
+        dpsi = W[:, 5] * av.w_av * wrap(av.psi - psi)
+        dtheta = W[:, 5] * av.w_av * (av.theta - theta)
+        for r, tg in enumerate(targets):
+            on = W[:, r] * tg.active
+            dpsi = dpsi + on * wrap(tg.psi - psi)
+            dtheta = dtheta + on * (np.clip(tg.theta, -self.theta_max, self.theta_max) - theta)
+        if not self.vertical:
+            dtheta = np.zeros(self.M)
+        eta_H = np.clip(sc.k * dpsi, -sc.eta_H_max, sc.eta_H_max)
+        eta_V = np.clip(sc.k * dtheta, -sc.eta_V_max, sc.eta_V_max)
+        ctx.diagnostics = {"alien": av.alien, "w_av": av.w_av}
+        return eta_H, eta_V
+
+    def kinematics(self, X: np.ndarray, eta_H: np.ndarray, eta_V: np.ndarray) -> np.ndarray:
+        """Equations (1)-(5) for all UAVs."""
+        V = self.sc.V
+        psi, theta = X[:, 3], X[:, 4]
+        ct = np.cos(theta)
+        return np.column_stack([V * ct * np.cos(psi), V * ct * np.sin(psi), V * np.sin(theta),
+                                eta_H / (V * ct), eta_V / V])
+
+    def rates(self, X: np.ndarray, ctx: StepContext) -> np.ndarray:
+        """Closed-loop rates of the flat state ``X`` (shape ``(M, 5)``)."""
+        return self.kinematics(X, *self.commands(X, ctx))
+
+    def step(self, X: np.ndarray, ctx: StepContext) -> np.ndarray:
+        """One RK4 step of length ``dt`` (rules at every stage, or held in ``sampled``)."""
+        dt = self.sc.dt
+        if self.sc.integrator == "sampled":
+            eta = self.commands(X, ctx)
+            f: Callable[[np.ndarray], np.ndarray] = lambda Y: self.kinematics(Y, *eta)  # noqa: E731
+        else:
+            f = lambda Y: self.rates(Y, ctx)  # noqa: E731
+        k1 = f(X)
+        diagnostics = ctx.diagnostics
+        k2 = f(X + 0.5 * dt * k1)
+        k3 = f(X + 0.5 * dt * k2)
+        k4 = f(X + dt * k3)
+        ctx.diagnostics = diagnostics  # the step-start evaluation
+        Y = X + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        Y[:, 3] = wrap(Y[:, 3])
+        Y[:, 4] = np.clip(Y[:, 4], -self.theta_max, self.theta_max)
+        return Y
