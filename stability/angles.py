@@ -8,9 +8,8 @@ TWO_PI = 2.0 * np.pi
 
 
 def wrap(angle: np.ndarray) -> np.ndarray:
-    """Wrap angles to (-pi, pi]."""
-    a = np.mod(angle + np.pi, TWO_PI) - np.pi
-    return np.where(a == -np.pi, np.pi, a)
+    """Wrap angles to (-pi, pi]: ``pi - ((pi - a) mod 2 pi)``, exact at both ends."""
+    return np.pi - np.remainder(np.pi - angle, TWO_PI)
 
 
 def direction_angles(dx: np.ndarray, dy: np.ndarray, dz: np.ndarray) -> tuple[np.ndarray, ...]:

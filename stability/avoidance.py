@@ -30,12 +30,15 @@ def sector_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def turn_direction(heading: np.ndarray, reference: np.ndarray, alien_centroid: np.ndarray
                    ) -> np.ndarray:
-    """f_1 of (28) for headings (rad) and reference positions against the alien centroid."""
+    """f_1 of (28) for headings (rad) and reference positions against the alien centroid.
+
+    Positions are component-first, shape ``(3, M)``.
+    """
     lo, axis, value = sector_table()
     h = np.mod(heading - lo[0], 2 * np.pi) + lo[0]  # into [lo_0, lo_0 + 2 pi)
     sector = np.searchsorted(lo, h, side="right") - 1
-    ax = axis[sector]
-    offset = np.take_along_axis(reference - alien_centroid, ax[:, None], axis=1)[:, 0]
+    offset = np.where(axis[sector] == 0, reference[0] - alien_centroid[0],
+                      reference[1] - alien_centroid[1])
     return np.where(offset >= 0, value[sector], -value[sector])
 
 
@@ -87,27 +90,27 @@ def avoidance_command(
 
     ``alien_offset`` is the offset to the centroid of the aliens sensed within ``rho``
     (``alien_count`` of them); ``own_offset`` the offset to the centroid of the own-group
-    neighbours (``own_count``).
+    neighbours (``own_count``). Positions and offsets are component-first, ``(3, M)``.
     """
-    size = len(positions)
+    size = positions.shape[1]
     alien = alien_count > 0
-    dist = np.linalg.norm(alien_offset, axis=1)
+    dist = np.sqrt(alien_offset[0] ** 2 + alien_offset[1] ** 2 + alien_offset[2] ** 2)
     w_av = (alien & (dist <= rho_col)).astype(float)  # (26), the norm reading
     centroid = positions + alien_offset
     if scheme == "conflict-free":  # decide on the group centroid (self included)
-        reference = positions + own_offset * (own_count / (own_count + 1.0))[:, None]
+        reference = positions + own_offset * (own_count / (own_count + 1.0))
     else:
         reference = positions
     f1 = turn_direction(psi_ref, reference, centroid)
-    f2 = pitch_direction(reference[:, 2], centroid[:, 2])
+    f2 = pitch_direction(reference[2], centroid[2])
     psi = wrap(psi_ref + f1 * np.pi / 2)  # (27)
     theta = np.clip(theta_ref + f2 * np.pi / 2, -theta_max, theta_max)  # (29), pitch limit
     if not vertical:
         theta = np.zeros(size)
     boost = np.zeros(size, dtype=bool)
     if mode == "gca" and scheme == "cohesion-enhancement":
-        out_h = np.hypot(own_offset[:, 0], own_offset[:, 1]) > boundary_h
-        out_v = np.abs(own_offset[:, 2]) > boundary_v
+        out_h = np.hypot(own_offset[0], own_offset[1]) > boundary_h
+        out_v = np.abs(own_offset[2]) > boundary_v
         boost = alien & (own_count > 0) & (out_h | out_v)
         w_av = np.where(boost, 0.0, w_av)
     if mode == "ica":

@@ -13,7 +13,6 @@ import numpy as np
 
 from stability.avoidance import sector_table
 from stability.rules import hashed_scores
-from stability.scenario import Weights
 from stability.swarm import StepContext, SwarmModel
 
 TWO_PI = 2 * math.pi
@@ -39,7 +38,9 @@ def _f1(heading: float, rx: float, ry: float) -> float:
     return float(value[s]) if off >= 0 else -float(value[s])
 
 
-def _commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int) -> list[tuple[float, float]]:
+def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
+                      uavs: range | None = None) -> list[tuple[float, float]]:
+    """``(eta_H, eta_V)`` of the UAVs ``uavs`` (default all) of run ``run``, one by one."""
     sc = m.sc
     N = m.N
     base = run * N
@@ -50,7 +51,7 @@ def _commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int) -> list[
     wa = [sc.ica_w_c if sc.avoidance == "ica" else aw.w_c, aw.w_f, aw.w_h, aw.w_d, aw.w_a,
           aw.w_av]
     tmax = math.radians(sc.theta_max_deg)
-    for i in range(N):
+    for i in range(N) if uavs is None else uavs:
         gi = base + i
         px, py, pz, psi, theta = (float(v) for v in X[gi])
         nb, al = [], []
@@ -113,7 +114,7 @@ def _commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int) -> list[
             ca = sum(math.cos(X[base + it[0], 3]) for it in nb)
             pa = psi if math.hypot(sa, ca) < 1e-12 else math.atan2(sa, ca)
             targets.append((W[4], pa, sum(X[base + it[0], 4] for it in nb) / len(nb)))
-        h = m.home[gi]
+        h = m.home[:, gi]
         targets.append((W[2], *_angles(h[0] - px, h[1] - py, h[2] - pz)))
         if close:
             c_off = centroid(close)
@@ -135,7 +136,7 @@ def _rates(m: SwarmModel, X: np.ndarray, ctx: StepContext, runs: range) -> np.nd
     V = m.sc.V
     out = np.zeros_like(X)
     for b in runs:
-        for i, (eh, ev) in enumerate(_commands(m, X, ctx, b)):
+        for i, (eh, ev) in enumerate(baseline_commands(m, X, ctx, b)):
             g = b * m.N + i
             psi, theta = X[g, 3], X[g, 4]
             ct = math.cos(theta)
@@ -167,4 +168,4 @@ def baseline_step(m: SwarmModel, X: np.ndarray, ctx: StepContext,
     return Y
 
 
-__all__ = ["Weights", "baseline_step"]
+__all__ = ["baseline_commands", "baseline_step"]

@@ -51,7 +51,7 @@ def frame_metrics(states: np.ndarray, group: np.ndarray, n_groups: int,
 
     Returns arrays ``(B, F, G)`` for per-group series and ``(B, F)`` for ``d_min_between``.
     """
-    B, F, N, _ = states.shape
+    B, F = states.shape[:2]
     out = {name: np.zeros((B, F, n_groups)) for name in
            ("d_min_within", "c_max", "flock_size", "heading_deviation", "pitch_deviation",
             "order")}

@@ -18,7 +18,11 @@ from scipy.spatial import cKDTree
 
 @dataclass(frozen=True)
 class PairList:
-    """Directed pairs ``I[p] -> J[p]`` (flat UAV indices), sorted by ``I`` then ``J``."""
+    """Directed pairs ``I[p] -> J[p]`` (flat UAV indices).
+
+    The order is deterministic for given positions; no rule depends on it except the order of
+    floating-point sums, which is therefore reproducible.
+    """
 
     I: np.ndarray
     J: np.ndarray
@@ -45,11 +49,8 @@ def kdtree_pairs(positions: np.ndarray, cutoff: float) -> PairList:
         undirected = tree.query_pairs(cutoff, output_type="ndarray")
         if len(undirected) == 0:
             continue
-        i = np.concatenate([undirected[:, 0], undirected[:, 1]])
-        j = np.concatenate([undirected[:, 1], undirected[:, 0]])
-        order = np.lexsort((j, i))
-        Is.append(i[order] + b * n)
-        Js.append(j[order] + b * n)
+        Is.append(np.concatenate([undirected[:, 0], undirected[:, 1]]) + b * n)
+        Js.append(np.concatenate([undirected[:, 1], undirected[:, 0]]) + b * n)
     if not Is:
         empty = np.zeros(0, dtype=np.int64)
         return PairList(empty, empty)

@@ -27,7 +27,7 @@ class Perception:
     I, J
         Directed pairs ``I -> J`` whose perceived distance is within the sensing range.
     D
-        Perceived offsets ``P_J + noise_J - P_I``, shape ``(pairs, 3)``.
+        Perceived offsets ``P_J + noise_J - P_I``, component-first: shape ``(3, pairs)``.
     dist
         ``|D|``.
     same
@@ -43,30 +43,35 @@ class Perception:
     same: np.ndarray
     size: int
 
+    def subset(self, mask: np.ndarray) -> Perception:
+        """The pairs selected by ``mask``."""
+        return Perception(self.I[mask], self.J[mask], self.D[:, mask], self.dist[mask],
+                          self.same[mask], self.size)
+
 
 def segment_sum(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
     """Sum ``values`` into ``size`` bins by ``index`` (in input order: deterministic)."""
     return np.bincount(index, weights=values, minlength=size).astype(float, copy=False)
 
 
-def mean_offset(p: Perception, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Offset from each UAV to the centroid of its selected pairs, and their count.
-
-    UAVs with no selected pair get a zero offset and count 0.
+def mean_offset(p: Perception, mask: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Offset (shape ``(3, M)``) from each UAV to the centroid of its pairs (all, or those
+    selected by ``mask``), and their count. UAVs with no pair get a zero offset, count 0.
     """
-    idx = p.I[mask]
+    idx = p.I if mask is None else p.I[mask]
+    D = p.D if mask is None else p.D[:, mask]
     count = np.bincount(idx, minlength=p.size).astype(float)
-    offset = np.stack([segment_sum(idx, p.D[mask, c], p.size) for c in range(3)], axis=1)
-    np.divide(offset, count[:, None], out=offset, where=count[:, None] > 0)
+    offset = np.vstack([segment_sum(idx, D[c], p.size) for c in range(3)])
+    np.divide(offset, count, out=offset, where=count > 0)
     return offset, count
 
 
-def _select_min(p: Perception, mask: np.ndarray, score: np.ndarray) -> np.ndarray:
-    """Per UAV, the selected pair of smallest ``score`` (ties: smallest ``J``); -1 if none."""
-    sel = np.nonzero(mask)[0]
+def _select_min(p: Perception, score: np.ndarray) -> np.ndarray:
+    """Per UAV, the pair of smallest ``score`` (ties: smallest ``J``); -1 if none."""
     best = np.full(p.size, np.inf)
-    np.minimum.at(best, p.I[sel], score[sel])
-    hit = sel[score[sel] == best[p.I[sel]]]
+    np.minimum.at(best, p.I, score)
+    hit = np.nonzero(score == best[p.I])[0]
     first_j = np.full(p.size, np.iinfo(np.int64).max)
     np.minimum.at(first_j, p.I[hit], p.J[hit])
     hit = hit[p.J[hit] == first_j[p.I[hit]]]
@@ -75,9 +80,9 @@ def _select_min(p: Perception, mask: np.ndarray, score: np.ndarray) -> np.ndarra
     return chosen
 
 
-def nearest_pair(p: Perception, mask: np.ndarray) -> np.ndarray:
-    """Index of the pair to the nearest selected neighbour of each UAV (-1 if none)."""
-    return _select_min(p, mask, p.dist)
+def nearest_pair(p: Perception) -> np.ndarray:
+    """Index of the pair to the nearest neighbour of each UAV (-1 if none)."""
+    return _select_min(p, p.dist)
 
 
 def hashed_scores(keys: np.ndarray, targets: np.ndarray) -> np.ndarray:
@@ -94,15 +99,13 @@ def hashed_scores(keys: np.ndarray, targets: np.ndarray) -> np.ndarray:
     return (z >> np.uint64(11)).astype(float)
 
 
-def random_pair(p: Perception, mask: np.ndarray, keys: np.ndarray, labels: np.ndarray
-                ) -> np.ndarray:
-    """Index of the pair to a random selected neighbour (-1 if none).
+def random_pair(p: Perception, keys: np.ndarray, labels: np.ndarray) -> np.ndarray:
+    """Index of the pair to a random neighbour (-1 if none).
 
     ``keys`` (uint64 per UAV) are drawn from the seeded stream at each redraw; ``labels``
     (per UAV) name the neighbours independently of the batch layout.
     """
-    score = hashed_scores(keys[p.I], labels[p.J])
-    return _select_min(p, mask, score)
+    return _select_min(p, hashed_scores(keys[p.I], labels[p.J]))
 
 
 @dataclass(frozen=True)
@@ -115,8 +118,8 @@ class RuleTargets:
 
 
 def toward(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
-    """Pursue the point at ``offset``: (12)-(13), (20)-(21)."""
-    psi, theta = direction_angles(offset[:, 0], offset[:, 1], offset[:, 2])
+    """Pursue the point at ``offset`` (shape ``(3, M)``): (12)-(13), (20)-(21)."""
+    psi, theta = direction_angles(offset[0], offset[1], offset[2])
     return RuleTargets(psi, theta, active)
 
 
@@ -129,23 +132,29 @@ def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: n
               ) -> RuleTargets:
     """(14)-(19): circular mean of the directions to the nearest and a random neighbour."""
     active = nearest >= 0
-    if len(p.D) == 0:  # nobody in range: the rule is inactive
+    if p.D.shape[1] == 0:  # nobody in range: the rule is inactive
         return RuleTargets(own_psi.copy(), np.zeros_like(own_psi), active)
     n_idx = np.where(active, nearest, 0)
     r_idx = np.where(random >= 0, random, n_idx)
-    psi_n, th_n = direction_angles(*p.D[n_idx].T)
-    psi_r, th_r = direction_angles(*p.D[r_idx].T)
-    psi = circular_mean(np.sin(psi_n) + np.sin(psi_r), np.cos(psi_n) + np.cos(psi_r), psi_n)
-    return RuleTargets(psi, 0.5 * (th_n + th_r), active)
+    dn, dr = p.D[:, n_idx], p.D[:, r_idx]
+    hn, hr = np.hypot(dn[0], dn[1]), np.hypot(dr[0], dr[1])
+    # circular mean of the two azimuths = direction of the sum of their unit vectors
+    sx = np.divide(dn[0], hn, out=np.ones_like(hn), where=hn > 0)
+    sy = np.divide(dn[1], hn, out=np.zeros_like(hn), where=hn > 0)
+    sx += np.divide(dr[0], hr, out=np.ones_like(hr), where=hr > 0)
+    sy += np.divide(dr[1], hr, out=np.zeros_like(hr), where=hr > 0)
+    psi_n = np.arctan2(dn[1], dn[0])
+    psi = circular_mean(sy, sx, psi_n)
+    theta = 0.5 * (np.arctan2(dn[2], hn) + np.arctan2(dr[2], hr))
+    return RuleTargets(psi, theta, active)
 
 
-def alignment(p: Perception, mask: np.ndarray, psi: np.ndarray, theta: np.ndarray
-              ) -> RuleTargets:
-    """(24)-(25): circular mean heading and mean pitch of the neighbours."""
-    idx, j = p.I[mask], p.J[mask]
+def alignment(p: Perception, psi: np.ndarray, theta: np.ndarray) -> RuleTargets:
+    """(24)-(25): circular mean heading and mean pitch of the neighbours (all pairs of ``p``)."""
+    idx, j = p.I, p.J
     count = np.bincount(idx, minlength=p.size).astype(float)
-    s = segment_sum(idx, np.sin(psi[j]), p.size)
-    c = segment_sum(idx, np.cos(psi[j]), p.size)
+    s = segment_sum(idx, np.sin(psi)[j], p.size)
+    c = segment_sum(idx, np.cos(psi)[j], p.size)
     t = segment_sum(idx, theta[j], p.size)
     active = count > 0
     mean_theta = np.divide(t, count, out=np.zeros(p.size), where=active)

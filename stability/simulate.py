@@ -104,7 +104,7 @@ def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
         e = int(np.floor(t / scenario.redraw_interval + 1e-9))
         if e != epoch:
             keys, epoch = streams.follow_keys().reshape(model.M), e
-        pairs = model.pairs_for_step(X, noise)
+        pairs = model.pairs_for_step(X, noise, s)
         D = X[pairs.J, :3] - X[pairs.I, :3]
         tracker.update(pairs.I, pairs.J, np.sqrt(np.einsum("ij,ij->i", D, D)),
                        model.group[pairs.I] == model.group[pairs.J])

@@ -23,6 +23,7 @@ from stability.errors import InputError
 from stability.neighbours import PairList, all_pairs, kdtree_pairs, uses_kdtree
 from stability.rules import (
     Perception,
+    RuleTargets,
     alignment,
     away,
     following,
@@ -109,6 +110,9 @@ class StepContext:
     theta_ref: np.ndarray
     diagnostics: dict[str, np.ndarray] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        self.noise_t = np.ascontiguousarray(self.noise.T)  # (3, M), for the pair gathers
+
 
 def _weights_array(w: Weights) -> np.ndarray:
     return np.array([w.w_c, w.w_f, w.w_h, w.w_d, w.w_a, w.w_av])
@@ -116,6 +120,8 @@ def _weights_array(w: Weights) -> np.ndarray:
 
 class SwarmModel:
     """Closed-loop rates of a batch of ``B`` runs of one scenario.
+
+    ``PAIR_REUSE`` is the number of steps a k-d tree pair list is reused without noise.
 
     Parameters
     ----------
@@ -125,6 +131,8 @@ class SwarmModel:
         Batch size ``B``.
     """
 
+    PAIR_REUSE = 5
+
     def __init__(self, scenario: Scenario, runs: int) -> None:
         self.sc = scenario
         self.layout = layout_of(scenario)
@@ -133,7 +141,7 @@ class SwarmModel:
         self.group = np.tile(self.layout.group, runs)
         self.run = np.repeat(np.arange(runs), self.N)
         self.label = np.tile(np.arange(self.N, dtype=np.uint64), runs)
-        self.home = np.tile(self.layout.home, (runs, 1))
+        self.home = np.ascontiguousarray(np.tile(self.layout.home, (runs, 1)).T)  # (3, M)
         self.vertical = scenario.dims == 3
         self.theta_max = np.radians(scenario.theta_max_deg)
         self.w_nominal = _weights_array(scenario.weights)
@@ -141,36 +149,51 @@ class SwarmModel:
         if scenario.avoidance == "ica":
             alien = Weights(**{**alien.__dict__, "w_c": scenario.ica_w_c})
         self.w_alien = _weights_array(alien)
-        self.r_sense = max(scenario.rho, scenario.collision_range, scenario.expansion_range)
+        #: rules with a non-zero weight in either set (the others are not evaluated)
+        self.rule_used = (self.w_nominal[:5] > 0) | (self.w_alien[:5] > 0)
+        if scenario.avoidance == "gca" and scenario.scheme == "cohesion-enhancement":
+            self.rule_used[0] |= scenario.w_c_boost > 0
+        self._pairs_cache: tuple[int, PairList | None] = (-1, None)
         self.kdtree = uses_kdtree(self.N, scenario.neighbour_search, scenario.dense_limit)
 
     # --- neighbour pairs -----------------------------------------------------------------
-    def pairs_for_step(self, X: np.ndarray, noise: np.ndarray) -> PairList:
-        """Pairs that can come within sensing range during the coming step."""
+    def pairs_for_step(self, X: np.ndarray, noise: np.ndarray, step: int = 0) -> PairList:
+        """Pairs that can come within sensing range during the coming step.
+
+        With a k-d tree the list is a Verlet list: built with a skin that covers
+        :attr:`PAIR_REUSE` steps (a pair's distance changes by at most ``2 V dt`` a step) and
+        reused for them while there is no position noise; with noise it is rebuilt every step
+        and the skin also covers ``|noise_J| <= sqrt(3) max |noise component|``.
+        """
         if not self.kdtree:
             return all_pairs(self.B, self.N)
-        # within a step a pair's distance changes by at most 2 V dt; the perceived offset
-        # differs from the true one by at most |noise_J| <= sqrt(3) max |noise component|
-        skin = 2.0 * self.sc.V * self.sc.dt + np.sqrt(3.0) * float(np.max(np.abs(noise),
-                                                                           initial=0.0))
-        return kdtree_pairs(X[:, :3].reshape(self.B, self.N, 3), self.r_sense + skin + 1e-9)
+        reuse = self.PAIR_REUSE if self.sc.sigma == 0 else 1
+        built, cached = self._pairs_cache
+        if cached is not None and 0 <= step - built < reuse:
+            return cached
+        skin = 2.0 * self.sc.V * self.sc.dt * reuse
+        skin += np.sqrt(3.0) * float(np.max(np.abs(noise), initial=0.0))
+        pairs = kdtree_pairs(X[:, :3].reshape(self.B, self.N, 3), self.sc.rho + skin + 1e-9)
+        self._pairs_cache = (step, pairs)
+        return pairs
 
     # --- the rates ------------------------------------------------------------------------
     def commands(self, X: np.ndarray, ctx: StepContext) -> tuple[np.ndarray, np.ndarray]:
         """Horizontal and vertical accelerations ``(eta_H, eta_V)`` of every UAV."""
         sc = self.sc
-        P, psi, theta = X[:, :3], X[:, 3], X[:, 4]
+        S = np.ascontiguousarray(X.T)  # component-first: contiguous rows
+        P, psi, theta = S[:3], S[3], S[4]
         I, J = ctx.pairs.I, ctx.pairs.J
-        D = P[J] + ctx.noise[J] - P[I]
-        dist = np.sqrt(np.einsum("ij,ij->i", D, D))
-        keep = dist <= self.r_sense
-        I, J, D, dist = I[keep], J[keep], D[keep], dist[keep]
+        seen = P + ctx.noise_t
+        D = seen[:, J] - P[:, I]
+        dist = np.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
+        keep = dist <= sc.rho  # every rule and (26)-(31) use only UAVs sensed within rho
+        I, J, D, dist = I[keep], J[keep], D[:, keep], dist[keep]
         same = self.group[I] == self.group[J]
         per = Perception(I, J, D, dist, same, self.M)
-        in_rho = dist <= sc.rho
-        nb = same & in_rho
-        own_off, own_n = mean_offset(per, nb)
-        alien_off, alien_n = mean_offset(per, ~same & in_rho)
+        own = per.subset(same)  # own-group neighbours within rho
+        own_off, own_n = mean_offset(own)
+        alien_off, alien_n = mean_offset(per, ~same)
         if sc.avoid_reference == "original":
             psi_ref, theta_ref = ctx.psi_ref, ctx.theta_ref
         else:
@@ -183,24 +206,28 @@ class SwarmModel:
             boundary_h=sc.boundary_h, boundary_v=sc.boundary_v, theta_max=self.theta_max,
             vertical=self.vertical,
         )
-        close = nb & (dist < av.d_min[I])
-        disp_off, disp_n = mean_offset(per, close)
-        targets = (
-            toward(own_off, own_n > 0),
-            following(per, nearest_pair(per, nb), random_pair(per, nb, ctx.keys, self.label),
-                      psi),
-            toward(self.home - P, np.ones(self.M, dtype=bool)),
-            away(disp_off, disp_n > 0),
-            alignment(per, nb, psi, theta),
-        )
-        W = np.where(av.alien[:, None], self.w_alien, self.w_nominal)
-        W[:, 0] = np.where(av.boost, sc.w_c_boost, W[:, 0])
-        dpsi = W[:, 5] * av.w_av * wrap(av.psi - psi)
-        dtheta = W[:, 5] * av.w_av * (av.theta - theta)
-        for r, tg in enumerate(targets):
-            on = W[:, r] * tg.active
-            dpsi = dpsi + on * wrap(tg.psi - psi)
-            dtheta = dtheta + on * (np.clip(tg.theta, -self.theta_max, self.theta_max) - theta)
+        on_any = self.rule_used
+        targets: list[tuple[int, RuleTargets]] = []
+        if on_any[0]:
+            targets.append((0, toward(own_off, own_n > 0)))
+        if on_any[1]:
+            pick = random_pair(own, ctx.keys, self.label)
+            targets.append((1, following(own, nearest_pair(own), pick, psi)))
+        if on_any[2]:
+            targets.append((2, toward(self.home - P, np.ones(self.M, dtype=bool))))
+        if on_any[3]:
+            disp_off, disp_n = mean_offset(own, own.dist < av.d_min[own.I])
+            targets.append((3, away(disp_off, disp_n > 0)))
+        if on_any[4]:
+            targets.append((4, alignment(own, psi, theta)))
+        W = np.where(av.alien, self.w_alien[:, None], self.w_nominal[:, None])  # (6, M)
+        W[0] = np.where(av.boost, sc.w_c_boost, W[0])
+        dpsi = W[5] * av.w_av * wrap(av.psi - psi)
+        dtheta = W[5] * av.w_av * (av.theta - theta)
+        for r, tg in targets:
+            on = W[r] * tg.active
+            dpsi += on * wrap(tg.psi - psi)
+            dtheta += on * (np.clip(tg.theta, -self.theta_max, self.theta_max) - theta)
         if not self.vertical:
             dtheta = np.zeros(self.M)
         eta_H = np.clip(sc.k * dpsi, -sc.eta_H_max, sc.eta_H_max)
@@ -213,8 +240,13 @@ class SwarmModel:
         V = self.sc.V
         psi, theta = X[:, 3], X[:, 4]
         ct = np.cos(theta)
-        return np.column_stack([V * ct * np.cos(psi), V * ct * np.sin(psi), V * np.sin(theta),
-                                eta_H / (V * ct), eta_V / V])
+        out = np.empty_like(X)
+        out[:, 0] = V * ct * np.cos(psi)
+        out[:, 1] = V * ct * np.sin(psi)
+        out[:, 2] = V * np.sin(theta)
+        out[:, 3] = eta_H / (V * ct)
+        out[:, 4] = eta_V / V
+        return out
 
     def rates(self, X: np.ndarray, ctx: StepContext) -> np.ndarray:
         """Closed-loop rates of the flat state ``X`` (shape ``(M, 5)``)."""
