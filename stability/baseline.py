@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from stability.avoidance import sector_table
-from stability.rules import hashed_scores
+from stability.rules import COINCIDENT, hashed_scores
 from stability.swarm import StepContext, SwarmModel
 
 TWO_PI = 2 * math.pi
@@ -25,6 +25,10 @@ def _wrap(a: float) -> float:
 
 def _angles(dx: float, dy: float, dz: float) -> tuple[float, float]:
     return math.atan2(dy, dx), math.atan2(dz, math.hypot(dx, dy))
+
+
+def _norm(v: list[float]) -> float:
+    return math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
 
 
 def _f1(heading: float, rx: float, ry: float) -> float:
@@ -98,8 +102,10 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
         if boost:
             W[0] = sc.w_c_boost
         targets = []
+        coh = nb if sc.cohesion_zone == "all" else [it for it in nb if it[2] >= dmin]
+        if coh and _norm(centroid(coh)) > COINCIDENT:
+            targets.append((W[0], *_angles(*centroid(coh))))
         if nb:
-            targets.append((W[0], *_angles(*own)))
             nearest = min(nb, key=lambda it: (it[2], it[0]))
             keys = np.full(len(nb), ctx.keys[gi], dtype=np.uint64)
             labels = np.array([it[0] for it in nb], dtype=np.uint64)
@@ -109,14 +115,16 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
             pr, tr = _angles(*rnd[1])
             s, c = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
             pf = pn if math.hypot(s, c) < 1e-12 else math.atan2(s, c)
-            targets.append((W[1], pf, 0.5 * (tn + tr)))
+            if nearest[2] > COINCIDENT:
+                targets.append((W[1], pf, 0.5 * (tn + tr)))
             sa = sum(math.sin(X[base + it[0], 3]) for it in nb)
             ca = sum(math.cos(X[base + it[0], 3]) for it in nb)
             pa = psi if math.hypot(sa, ca) < 1e-12 else math.atan2(sa, ca)
             targets.append((W[4], pa, sum(X[base + it[0], 4] for it in nb) / len(nb)))
         h = m.home[:, gi]
-        targets.append((W[2], *_angles(h[0] - px, h[1] - py, h[2] - pz)))
-        if close:
+        if _norm([h[0] - px, h[1] - py, h[2] - pz]) > COINCIDENT:
+            targets.append((W[2], *_angles(h[0] - px, h[1] - py, h[2] - pz)))
+        if close and _norm(centroid(close)) > COINCIDENT:
             c_off = centroid(close)
             targets.append((W[3], *_angles(-c_off[0], -c_off[1], -c_off[2])))
         dpsi = W[5] * w_av * _wrap(psi_av - psi)

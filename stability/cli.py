@@ -105,6 +105,72 @@ def _cmd_errata(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    import numpy as np
+
+    from stability.outputs import check_writable, write_atomic
+    from stability.progress import ProgressBar
+    from stability.scenario import apply_overrides, load_scenario
+    from stability.simulate import simulate
+
+    scenario = apply_overrides(load_scenario(args.scenario), args.set or [])
+    plot_path = check_writable(args.plot, "--plot") if args.plot else None
+    save_path = check_writable(args.save, "--save") if args.save else None
+    if args.runs < 1:
+        raise InputError(f"--runs must be at least 1, got {args.runs!r}")
+    seeds = [scenario.seed + r for r in range(args.runs)]
+    bar = ProgressBar(f"simulate {scenario.name}", enabled=None if not args.quiet else False)
+    result = simulate(scenario, seeds=seeds, progress=bar)
+    summary = result.summary(0)
+    if args.runs > 1:
+        summary["batch"] = [result.summary(r) for r in range(args.runs)]
+    if save_path is not None:
+        def save(tmp):
+            with open(tmp, "wb") as fh:
+                np.savez_compressed(
+                    fh, times=result.times, states=result.states, group=result.group,
+                    seeds=np.array(result.seeds),
+                    scenario=json.dumps(dataclasses.asdict(scenario)),
+                )
+        write_atomic(save_path, save)
+    if plot_path is not None:
+        from stability.plotting import plot_simulation
+
+        write_atomic(plot_path, lambda tmp: plot_simulation(result, tmp))
+    if args.json:
+        print(json.dumps(summary, indent=2, allow_nan=False, default=_json_default))
+        return 0
+    print(f"scenario {scenario.name}: {scenario.n_uavs} UAVs in {len(scenario.groups)} groups, "
+          f"{scenario.dims}D, avoidance={scenario.avoidance}, scheme={scenario.scheme}, "
+          f"horizon {scenario.horizon:g} s, seed {scenario.seed}")
+    for key, value in summary.items():
+        if key not in ("batch", "scenario"):
+            print(f"  {key:28s} {value}")
+    return 0
+
+
+def _json_default(value: object) -> object:
+    if value == float("inf"):
+        return None
+    raise TypeError(f"not JSON serialisable: {value!r}")
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from stability.bench import run_bench
+
+    rows = run_bench(quick=args.quick)
+    if args.json:
+        print(json.dumps([r.as_dict() for r in rows], indent=2))
+        return 0
+    print(f"{'case':22s} {'agent-steps/s':>14s} {'baseline':>12s} {'ratio':>9s}  note")
+    for r in rows:
+        print(f"{r.case:22s} {r.agent_steps_per_s:14.4g} {r.baseline_agent_steps_per_s:12.4g} "
+              f"{r.speedup:9.1f}  {r.baseline_note}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``swarmstab`` command."""
     parser = _Parser(prog="swarmstab", description=__doc__.splitlines()[0])
@@ -123,6 +189,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="horizontal load-factor limit eta_H_max (m/s^2)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_cmd_eigen)
+
+    from stability.scenario import PRESETS  # cheap: no SymPy
+
+    p = sub.add_parser(
+        "simulate", help="run the nonlinear swarm simulator on a preset or a TOML scenario",
+        epilog="presets: " + ", ".join(PRESETS) + ". Keys for --set: any scenario field "
+        "(scheme, avoidance, z_offset, sigma, seed, rho, k, ...), weights.w_c, "
+        "alien_weights.w_av, groupN.size (N from 1), groups.spread (all groups).",
+    )
+    p.add_argument("scenario", help="preset name or path of a .toml scenario")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a field")
+    p.add_argument("--runs", type=int, default=1, help="batch of runs with seeds seed, seed+1, ...")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write trajectories and D_min/C_max curves")
+    p.add_argument("--save", metavar="FILE", help="write the trajectories (npz)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=_cmd_simulate)
+
+    p = sub.add_parser("bench", help="simulator agent-steps/s against the Python-loop baseline")
+    p.add_argument("--quick", action="store_true", help="fewer steps (about 10 s)")
+    p.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    p.set_defaults(run=_cmd_bench)
 
     p = sub.add_parser("errata", help="the paper's printed equations against the derivation")
     p.add_argument("--json", action="store_true", help="print a JSON list")

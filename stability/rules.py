@@ -13,6 +13,10 @@ import numpy as np
 
 from stability.angles import circular_mean, direction_angles
 
+#: Offsets shorter than this have no direction: a rule aimed at them is inactive
+#: (coincident UAVs, R = 0).
+COINCIDENT = 1e-9
+
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX2 = np.uint64(0x94D049BB133111EB)
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -118,9 +122,13 @@ class RuleTargets:
 
 
 def toward(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
-    """Pursue the point at ``offset`` (shape ``(3, M)``): (12)-(13), (20)-(21)."""
+    """Pursue the point at ``offset`` (shape ``(3, M)``): (12)-(13), (20)-(21).
+
+    A point at zero distance has no direction: the rule is then inactive.
+    """
     psi, theta = direction_angles(offset[0], offset[1], offset[2])
-    return RuleTargets(psi, theta, active)
+    length = np.sqrt(offset[0] ** 2 + offset[1] ** 2 + offset[2] ** 2)
+    return RuleTargets(psi, theta, active & (length > COINCIDENT))
 
 
 def away(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
@@ -130,11 +138,14 @@ def away(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
 
 def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: np.ndarray
               ) -> RuleTargets:
-    """(14)-(19): circular mean of the directions to the nearest and a random neighbour."""
-    active = nearest >= 0
+    """(14)-(19): circular mean of the directions to the nearest and a random neighbour.
+
+    Inactive with no neighbour, or when the nearest one coincides with the UAV.
+    """
     if p.D.shape[1] == 0:  # nobody in range: the rule is inactive
-        return RuleTargets(own_psi.copy(), np.zeros_like(own_psi), active)
-    n_idx = np.where(active, nearest, 0)
+        return RuleTargets(own_psi.copy(), np.zeros_like(own_psi), nearest >= 0)
+    n_idx = np.where(nearest >= 0, nearest, 0)
+    active = (nearest >= 0) & (p.dist[n_idx] > COINCIDENT)
     r_idx = np.where(random >= 0, random, n_idx)
     dn, dr = p.D[:, n_idx], p.D[:, r_idx]
     hn, hr = np.hypot(dn[0], dn[1]), np.hypot(dr[0], dr[1])

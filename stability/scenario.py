@@ -22,6 +22,7 @@ from typing import Any
 from stability.errors import InputError
 
 AVOIDANCE = ("none", "gca", "ica")
+COHESION_ZONES = ("beyond-d_min", "all")
 SCHEMES = ("basic", "cohesion-enhancement", "conflict-free")
 REFERENCES = ("current", "original")
 INTEGRATORS = ("rk4", "sampled")
@@ -135,6 +136,13 @@ class Scenario:
         Nominal and "alien detected" rule weights (section 5.1 by default).
     ica_w_c
         Reduced cohesion weight of ICA when an alien is detected (section 3.2; 0.1).
+    cohesion_zone
+        Which neighbours cohesion (12)-(13) pursues: ``beyond-d_min`` (those farther than the
+        dispersion distance, so that dispersion alone acts at short range, as the prose "it
+        ensures that they do not come closer than d_min" needs) or ``all`` (every neighbour
+        in rho, the literal superposition). With ``all`` and section 5's weights
+        (``w_d = w_c``) cohesion cancels dispersion for a close pair and following pulls them
+        together: the groups collapse.
     avoidance, scheme
         ``none|gca|ica`` and the GCA scheme ``basic|cohesion-enhancement|conflict-free``.
     avoid_reference
@@ -181,6 +189,7 @@ class Scenario:
         default_factory=lambda: Weights(w_c=0.25, w_f=0.2, w_h=0.35, w_d=0.5, w_a=0.0, w_av=0.5)
     )
     ica_w_c: float = 0.1
+    cohesion_zone: str = "beyond-d_min"
     avoidance: str = "none"
     scheme: str = "basic"
     avoid_reference: str = "current"
@@ -224,6 +233,7 @@ class Scenario:
         if not 0 < _finite("theta_max_deg", self.theta_max_deg) < 90:
             raise InputError(f"theta_max_deg must be inside (0, 90), got {self.theta_max_deg!r}")
         _choice("avoidance", self.avoidance, AVOIDANCE)
+        _choice("cohesion_zone", self.cohesion_zone, COHESION_ZONES)
         _choice("scheme", self.scheme, SCHEMES)
         _choice("avoid_reference", self.avoid_reference, REFERENCES)
         _choice("integrator", self.integrator, INTEGRATORS)

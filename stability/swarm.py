@@ -192,12 +192,12 @@ class SwarmModel:
         same = self.group[I] == self.group[J]
         per = Perception(I, J, D, dist, same, self.M)
         own = per.subset(same)  # own-group neighbours within rho
-        own_off, own_n = mean_offset(own)
         alien_off, alien_n = mean_offset(per, ~same)
         if sc.avoid_reference == "original":
             psi_ref, theta_ref = ctx.psi_ref, ctx.theta_ref
         else:
             psi_ref, theta_ref = psi, theta
+        own_off, own_n = mean_offset(own)  # the group as sensed: scheme decisions
         av = avoidance_command(
             mode=sc.avoidance, scheme=sc.scheme, positions=P, psi_ref=psi_ref,
             theta_ref=theta_ref, alien_offset=alien_off, alien_count=alien_n,
@@ -209,7 +209,11 @@ class SwarmModel:
         on_any = self.rule_used
         targets: list[tuple[int, RuleTargets]] = []
         if on_any[0]:
-            targets.append((0, toward(own_off, own_n > 0)))
+            if sc.cohesion_zone == "all":
+                coh_off, coh_n = own_off, own_n
+            else:
+                coh_off, coh_n = mean_offset(own, own.dist >= av.d_min[own.I])
+            targets.append((0, toward(coh_off, coh_n > 0)))
         if on_any[1]:
             pick = random_pair(own, ctx.keys, self.label)
             targets.append((1, following(own, nearest_pair(own), pick, psi)))
