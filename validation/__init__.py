@@ -1,0 +1,1 @@
+"""Experiments that hold the derivation against the nonlinear simulator and the paper."""

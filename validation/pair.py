@@ -1,0 +1,54 @@
+"""Two UAVs under cohesion alone in the inertial simulator: the setting of section 4.1."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from stability.frames import inertial_pair, relative_coordinates
+from stability.scenario import Group, Scenario, Weights
+from stability.swarm import StepContext, SwarmModel
+
+
+def cohesion_scenario(n: int, V: float, k: float, dims: int = 3, w_c: float = 1.0,
+                      eta_max: float | None = None, dt: float = 0.1,
+                      horizon: float = 100.0) -> Scenario:
+    """``n`` UAVs, one group, cohesion only, every UAV in range of every other.
+
+    No load-factor limit unless ``eta_max`` is given (then on both axes); pitch limit 85 deg.
+    """
+    limit = 1e9 if eta_max is None else eta_max
+    return Scenario(
+        name=f"cohesion-n{n}", dims=dims, V=V, k=k, rho=1e7, d_min=1e-6,
+        groups=(Group(name="A", size=n),), cohesion_zone="all",
+        weights=Weights(w_c=w_c, w_f=0.0, w_h=0.0, w_d=0.0, w_a=0.0, w_av=0.0),
+        eta_H_max=limit, eta_V_max=limit, theta_max_deg=85.0, dt=dt, horizon=horizon,
+    )
+
+
+def integrate(sc: Scenario, X0: np.ndarray, sample_every: int) -> tuple[np.ndarray, np.ndarray]:
+    """Integrate one run of ``sc`` from the inertial states ``X0`` (N, 5) with the simulator's
+    RK4 step; return sample times and states ``(T, N, 5)``."""
+    m = SwarmModel(sc, 1)
+    X = np.asarray(X0, float).copy()
+    noise = np.zeros((m.M, 3))
+    keys = np.zeros(m.M, dtype=np.uint64)
+    out, times = [X.copy()], [0.0]
+    for s in range(sc.steps):
+        ctx = StepContext(m.pairs_for_step(X, noise, s), noise, keys, X[:, 3], X[:, 4])
+        X = m.step(X, ctx)
+        if (s + 1) % sample_every == 0:
+            out.append(X.copy())
+            times.append((s + 1) * sc.dt)
+    return np.array(times), np.array(out)
+
+
+def pair_relative_trajectory(x0: np.ndarray, V: float, k: float, dt: float, horizon: float,
+                             sample: float) -> tuple[np.ndarray, np.ndarray]:
+    """Simulate two inertial UAVs started at relative state ``x0``; return times and the
+    relative trajectory ``(T, 6)``."""
+    sc = replace(cohesion_scenario(2, V, k, dt=dt, horizon=horizon))
+    every = max(1, round(sample / dt))
+    t, S = integrate(sc, inertial_pair(np.asarray(x0, float)), every)
+    return t, relative_coordinates(S[:, 0], S[:, 1])

@@ -1,0 +1,131 @@
+"""Experiment 2: the steady circle of n UAVs under cohesion alone, measured in the simulator.
+
+Initial conditions (documented recipe): UAVs uniform in a disc (2D) or ball (3D) of radius
+300 m about the origin, at least 20 m apart, headings uniform in (-pi, pi], level; drawn from
+the run's seed. Each run lasts ``horizon`` seconds; the measurement is taken over the last
+``window`` fraction of it.
+
+Settling criterion: over the window, the circle radius (mean horizontal distance of the UAVs
+from their centroid) varies by less than 1 % (max - min over mean), the altitude spread is
+below 1 m and |pitch| below 1e-3 rad.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from derivations import paper
+from derivations.nuav import derive_steady_circle
+from derivations.symbols import V as V_sym
+from derivations.symbols import eta_H_max, k, n, w_c
+from stability.streams import RunStreams
+from stability.swarm import initial_state
+from validation.pair import cohesion_scenario, integrate
+from validation.runner import Row, Task
+
+WINDOW = 0.2
+SPREAD, SPACING = 300.0, 20.0
+SETTLE_RADIUS, SETTLE_ALTITUDE, SETTLE_PITCH = 0.01, 1.0, 1e-3
+MERGE_DISTANCE = 5.0
+
+
+def predicted_radius(V: float, gain: float, weight: float, eta_max: float | None) -> float:
+    """The derived circle radius (``derive_steady_circle``), load-limited where it applies."""
+    sc = derive_steady_circle()
+    expr = sc.weighted_circle_radius if eta_max is None else \
+        sc.load_limited_circle_radius.subs(k, w_c * k)
+    values = {V_sym: V, k: gain, w_c: weight}
+    if eta_max is not None:
+        values[eta_H_max] = eta_max
+    return float(expr.subs(values))
+
+
+def classify(window: np.ndarray) -> tuple[str, dict[str, float]]:
+    """Outcome of a run from its final window of states ``(T, N, 5)``.
+
+    ``single circle``: settled, every UAV's radius within 2 % of the mean, no two UAVs closer
+    than 5 m. ``merged circle``: settled on one circle but some UAVs fly on top of each other
+    (closer than 5 m). ``unsettled``: the settling criterion fails. ``several radii``:
+    settled but the UAVs' radii differ by more than 2 %.
+    """
+    P = window[..., :3]
+    c = P.mean(axis=1, keepdims=True)
+    r = np.hypot(P[..., 0] - c[..., 0], P[..., 1] - c[..., 1])  # (T, N)
+    circle = r.mean(axis=1)
+    variation = float((circle.max() - circle.min()) / circle.mean())
+    spread_z = float(np.max(P[..., 2].max(axis=1) - P[..., 2].min(axis=1)))
+    pitch = float(np.max(np.abs(window[..., 4])))
+    last = P[-1]
+    d = np.linalg.norm(last[:, None] - last[None], axis=-1) + np.eye(len(last)) * 1e12
+    closest = float(d.min())
+    radii_spread = float((r[-1].max() - r[-1].min()) / r[-1].mean())
+    metrics = {"radius_variation": variation, "altitude_spread": spread_z, "max_pitch": pitch,
+               "closest_pair": closest, "radii_spread": radii_spread}
+    if variation > SETTLE_RADIUS or spread_z > SETTLE_ALTITUDE or pitch > SETTLE_PITCH:
+        return "unsettled", metrics
+    if radii_spread > 0.02:
+        return "several radii", metrics
+    if closest < MERGE_DISTANCE:
+        return "merged circle", metrics
+    return "single circle", metrics
+
+
+def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float | None,
+             dims: int, seed: int, horizon: float) -> list[Row]:
+    """Simulate one case and measure it against the prediction."""
+    sc = cohesion_scenario(n_uavs, V, gain, dims=dims, w_c=weight, eta_max=eta_max, dt=0.1,
+                           horizon=horizon)
+    from dataclasses import replace
+
+    from stability.scenario import Group
+
+    sc = replace(sc, groups=(Group(name="A", size=n_uavs, spread=SPREAD, min_spacing=SPACING,
+                                   heading_spread_deg=180.0),))
+    X0 = initial_state(sc, RunStreams([seed], n_uavs).init[0])
+    t, S = integrate(sc, X0, sample_every=10)
+    window = S[t >= (1 - WINDOW) * horizon]
+    outcome, metrics = classify(window)
+    P = window[-1, :, :3]
+    c = P.mean(axis=0)
+    radius = float(np.mean(np.hypot(P[:, 0] - c[0], P[:, 1] - c[1])))
+    others = (P.sum(axis=0) - P) / (n_uavs - 1)
+    to_others = float(np.mean(np.linalg.norm(others - P, axis=1)))
+    psi = S[-2:, :, 3]
+    turn = np.abs(np.angle(np.exp(1j * (psi[1] - psi[0])))) / (t[-1] - t[-2])
+    eta_h = float(np.mean(turn * V * np.cos(S[-1, :, 4])))
+    pred = predicted_radius(V, gain, weight, eta_max)
+    printed = float(paper.STEADY_STATE_43.expr.subs({V_sym: V, k: gain * weight, n: n_uavs}))
+    return [{
+        "n": n_uavs, "speed": V, "gain": gain, "weight": weight, "eta_max": eta_max,
+        "dims": dims, "seed": seed, "horizon": horizon, "window": WINDOW,
+        "measured_radius": radius, "predicted_radius": pred,
+        "rel_error": abs(radius - pred) / pred,
+        "measured_to_centroid_of_others": to_others,
+        "predicted_to_centroid_of_others": pred * n_uavs / (n_uavs - 1),
+        "paper_value": printed, "altitude_spread": metrics["altitude_spread"],
+        "max_pitch": metrics["max_pitch"], "eta_H": eta_h,
+        "predicted_eta_H": min(gain * weight * math.pi / 2, eta_max or math.inf),
+        "c_max": float(np.max(np.linalg.norm(P - c, axis=1))),
+        "outcome": outcome, "settled": outcome != "unsettled",
+        "settling_criterion": f"radius variation < {SETTLE_RADIUS:g}, altitude spread < "
+                              f"{SETTLE_ALTITUDE:g} m, |pitch| < {SETTLE_PITCH:g} rad over the "
+                              f"last {WINDOW:.0%} of the run",
+        **{k_: v for k_, v in metrics.items() if k_ not in ("altitude_spread", "max_pitch")},
+    }]
+
+
+def tasks(quick: bool = False, n_values: list[int] | None = None, speed: float = 20.0,
+          gain: float = 1.0, seed: int = 0, horizon: float | None = None) -> list[Task]:
+    """The grid: n in {2, 3, 5, 10, 20, 50} in 2D and 3D at (V, k) = (20, 1), then sweeps of
+    (V, k), of the weight, and of a load-factor limit at n = 5 (3D)."""
+    horizon = horizon or (400.0 if quick else 900.0)
+    ns = n_values or ([2, 3, 5] if quick else [2, 3, 5, 10, 20, 50])
+    cases = [(m, speed, gain, 1.0, None, d) for d in (2, 3) for m in ns]
+    if not quick and n_values is None:
+        cases += [(5, 20.0, 2.0, 1.0, None, 3), (5, 30.0, 1.0, 1.0, None, 3),
+                  (5, 20.0, 1.0, 0.5, None, 3), (5, 20.0, 1.0, 1.0, 1.0, 3)]
+    return [Task(f"n={m},V={v:g},k={g:g},w={w:g},eta={e},dims={d},seed={seed}", run_case,
+                 dict(n_uavs=m, V=v, gain=g, weight=w, eta_max=e, dims=d, seed=seed,
+                      horizon=horizon)) for m, v, g, w, e, d in cases]
