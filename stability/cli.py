@@ -171,6 +171,64 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from validation import census, eigen_fit, nuav, radius
+    from validation.runner import run_tasks
+
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
+    out = None
+    if args.out is not None:
+        out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise InputError(f"--out must be a directory, got the file {args.out!r}")
+        out.mkdir(parents=True, exist_ok=True)
+    single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
+    if single and args.experiment != "radius":
+        raise InputError("--n, --speed, --gain and --seed apply to 'validate radius' only")
+    if args.n is not None and args.n < 2:
+        raise InputError(f"--n must be at least 2, got {args.n!r}")
+    if args.seed is not None and args.seed < 0:
+        raise InputError(f"--seed must be non-negative, got {args.seed!r}")
+    makers = {
+        "eigen": lambda: eigen_fit.tasks(quick=args.quick),
+        "radius": lambda: radius.tasks(
+            quick=args.quick, n_values=[args.n] if args.n is not None else None,
+            speed=args.speed or 20.0, gain=args.gain or 1.0, seed=args.seed or 0)
+        if single else radius.tasks(quick=args.quick),
+        "census": lambda: census.tasks(quick=args.quick),
+        "nuav": lambda: nuav.tasks(quick=args.quick),
+    }
+    names = list(makers) if args.experiment == "all" else [args.experiment]
+    if single:  # one case: only the named dimension, 3D
+        makers["radius"] = lambda: [t for t in radius.tasks(
+            quick=args.quick, n_values=[args.n or 5], speed=args.speed or 20.0,
+            gain=args.gain or 1.0, seed=args.seed or 0) if t.kwargs["dims"] == 3]
+    results = {}
+    for name in names:
+        rows = run_tasks(name, makers[name](), out, jobs=args.jobs,
+                         progress=None if not args.quiet else False)
+        if name == "eigen":
+            summary = eigen_fit.observed_orders(rows)
+            for r in rows:
+                r.update(summary)
+        results[name] = rows
+    if args.json:
+        payload = results[names[0]] if len(names) == 1 else results
+        print(json.dumps(payload, indent=1, allow_nan=False, default=_json_default))
+        return 0
+    for name, rows in results.items():
+        print(f"== validate {name}: {len(rows)} rows" + (f" (written to {out})" if out else ""))
+        for r in rows:
+            shown = {k: v for k, v in r.items() if not isinstance(v, (list, dict))
+                     and k not in ("key", "settling_criterion")}
+            print("  " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                                   for k, v in shown.items()))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``swarmstab`` command."""
     parser = _Parser(prog="swarmstab", description=__doc__.splitlines()[0])
@@ -206,6 +264,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--save", metavar="FILE", help="write the trajectories (npz)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_cmd_simulate)
+
+    p = sub.add_parser("validate", help="hold the derivation against the nonlinear simulator",
+                       epilog="an interrupted run with --out resumes from the rows written")
+    p.add_argument("experiment", choices=["eigen", "radius", "census", "nuav", "all"])
+    p.add_argument("--json", action="store_true", help="print the rows as JSON")
+    p.add_argument("--out", metavar="DIR", help="write rows (jsonl, csv, json) to DIR")
+    p.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
+    p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--n", type=int, default=None, help="radius: one case with n UAVs")
+    p.add_argument("--speed", type=_positive("speed"), default=None, help="radius: speed V")
+    p.add_argument("--gain", type=_positive("gain"), default=None, help="radius: gain k")
+    p.add_argument("--seed", type=int, default=None, help="radius: seed of the initial state")
+    p.set_defaults(run=_cmd_validate)
 
     p = sub.add_parser("bench", help="simulator agent-steps/s against the Python-loop baseline")
     p.add_argument("--quick", action="store_true", help="fewer steps (about 10 s)")

@@ -6,8 +6,8 @@ a least-squares linear map ``y_{k+1} = A y_k`` (dynamic mode decomposition) is f
 sampled deviations; ``log(eig(A))/dt_sample`` estimates the continuous eigenvalues, which are
 matched to the closed-form ones. The eigenvalue ``-k/V`` is double with two eigenvectors (one
 per plane), so one trajectory spans only five modes (its Krylov space); the fit therefore
-stacks two trajectories with independent perturbation directions. The error has a nonlinear part O(epsilon) and an integration
-part O(dt^4); both orders are measured.
+stacks two trajectories with independent perturbation directions. The error has a nonlinear
+part O(epsilon) and an integration part O(dt^4); both orders are measured.
 """
 
 from __future__ import annotations

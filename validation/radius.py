@@ -5,6 +5,12 @@ Initial conditions (documented recipe): UAVs uniform in a disc (2D) or ball (3D)
 the run's seed. Each run lasts ``horizon`` seconds; the measurement is taken over the last
 ``window`` fraction of it.
 
+Measured: the circle radius about the centroid (``measured_radius``) and each UAV's own turn
+radius ``V cos(theta)/|psi'|`` (``turn_radius``); under an active load-factor limit the two
+differ, because the equilibrium is then a neutral family (the circles' centres drift apart
+and the radius about the centroid oscillates without settling, as the derived spectrum
+``0, +- i eta_max/V`` says).
+
 Settling criterion: over the window, the circle radius (mean horizontal distance of the UAVs
 from their centroid) varies by less than 1 % (max - min over mean), the altitude spread is
 below 1 m and |pitch| below 1e-3 rad.
@@ -13,13 +19,14 @@ below 1 m and |pitch| below 1e-3 rad.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from derivations import paper
+from derivations import symbols as sym
 from derivations.nuav import derive_steady_circle
-from derivations.symbols import V as V_sym
-from derivations.symbols import eta_H_max, k, n, w_c
+from stability.scenario import Group
 from stability.streams import RunStreams
 from stability.swarm import initial_state
 from validation.pair import cohesion_scenario, integrate
@@ -35,10 +42,10 @@ def predicted_radius(V: float, gain: float, weight: float, eta_max: float | None
     """The derived circle radius (``derive_steady_circle``), load-limited where it applies."""
     sc = derive_steady_circle()
     expr = sc.weighted_circle_radius if eta_max is None else \
-        sc.load_limited_circle_radius.subs(k, w_c * k)
-    values = {V_sym: V, k: gain, w_c: weight}
+        sc.load_limited_circle_radius.subs(sym.k, sym.w_c * sym.k)
+    values = {sym.V: V, sym.k: gain, sym.w_c: weight}
     if eta_max is not None:
-        values[eta_H_max] = eta_max
+        values[sym.eta_H_max] = eta_max
     return float(expr.subs(values))
 
 
@@ -77,10 +84,6 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
     """Simulate one case and measure it against the prediction."""
     sc = cohesion_scenario(n_uavs, V, gain, dims=dims, w_c=weight, eta_max=eta_max, dt=0.1,
                            horizon=horizon)
-    from dataclasses import replace
-
-    from stability.scenario import Group
-
     sc = replace(sc, groups=(Group(name="A", size=n_uavs, spread=SPREAD, min_spacing=SPACING,
                                    heading_spread_deg=180.0),))
     X0 = initial_state(sc, RunStreams([seed], n_uavs).init[0])
@@ -95,13 +98,16 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
     psi = S[-2:, :, 3]
     turn = np.abs(np.angle(np.exp(1j * (psi[1] - psi[0])))) / (t[-1] - t[-2])
     eta_h = float(np.mean(turn * V * np.cos(S[-1, :, 4])))
+    turn_radius = float(np.mean(V * np.cos(S[-1, :, 4]) / np.maximum(turn, 1e-300)))
     pred = predicted_radius(V, gain, weight, eta_max)
-    printed = float(paper.STEADY_STATE_43.expr.subs({V_sym: V, k: gain * weight, n: n_uavs}))
+    printed_values = {sym.V: V, sym.k: gain * weight, sym.n: n_uavs}
+    printed = float(paper.STEADY_STATE_43.expr.subs(printed_values))
     return [{
         "n": n_uavs, "speed": V, "gain": gain, "weight": weight, "eta_max": eta_max,
         "dims": dims, "seed": seed, "horizon": horizon, "window": WINDOW,
         "measured_radius": radius, "predicted_radius": pred,
         "rel_error": abs(radius - pred) / pred,
+        "turn_radius": turn_radius, "turn_rel_error": abs(turn_radius - pred) / pred,
         "measured_to_centroid_of_others": to_others,
         "predicted_to_centroid_of_others": pred * n_uavs / (n_uavs - 1),
         "paper_value": printed, "altitude_spread": metrics["altitude_spread"],
