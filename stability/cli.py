@@ -214,6 +214,10 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             summary = eigen_fit.observed_orders(rows)
             for r in rows:
                 r.update(summary)
+        if out is not None and rows and not args.no_figures:
+            from validation.figures import experiment_figures
+
+            experiment_figures(name, rows, out)
         results[name] = rows
     if args.json:
         payload = results[names[0]] if len(names) == 1 else results
@@ -273,6 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--no-figures", action="store_true", help="rows only, no figures")
     p.add_argument("--n", type=int, default=None, help="radius: one case with n UAVs")
     p.add_argument("--speed", type=_positive("speed"), default=None, help="radius: speed V")
     p.add_argument("--gain", type=_positive("gain"), default=None, help="radius: gain k")

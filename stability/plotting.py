@@ -50,3 +50,117 @@ def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
     fig.tight_layout()
     fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
     plt.close(fig)
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plt.rcParams["svg.hashsalt"] = "swarmstab"
+    return plt
+
+
+def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "poles") -> None:
+    """Eigenvalues in the complex plane, one marker set per label."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    for label, ev in spectra.items():
+        ev = np.asarray(ev, complex)
+        ax.plot(ev.real, ev.imag, "x", ms=7, label=label)
+    ax.axvline(0, color="k", lw=0.6)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set(xlabel="Re (1/s)", ylabel="Im (1/s)", title=title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)
+
+
+def plot_loci(path: Path, loci: dict[str, list]) -> None:
+    """Eigenvalue loci (real parts against the parameter) for each swept parameter; values
+    where the equilibrium does not exist are marked, not plotted."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(loci), figsize=(4.6 * len(loci), 4.0), squeeze=False)
+    for ax, (name, rows) in zip(axes[0], loci.items(), strict=True):
+        for r in rows:
+            if not r.exists:
+                ax.axvline(r.value, color="r", lw=0.8, ls=":")
+                continue
+            ev = np.array([complex(*e) for e in r.eigenvalues])
+            ax.plot([r.value] * len(ev), ev.real, "k.", ms=4)
+        ax.set(xlabel=name, ylabel="Re(lambda) (1/s)", title=f"locus over {name}")
+        ax.axhline(0, color="k", lw=0.6)
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)
+
+
+def plot_overlay(path: Path, t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray,
+                 names: list[str]) -> None:
+    """Deviation from equilibrium: nonlinear simulation against the linear model."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    for i, ax in enumerate(axes.ravel()):
+        ax.plot(t, nonlinear[:, i], label="nonlinear simulation")
+        ax.plot(t, linear[:, i], "--", label="linearisation")
+        ax.set(title=names[i], xlabel="t (s)")
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)
+
+
+def plot_convergence(path: Path, rows: list[dict]) -> None:
+    """Eigenvalue error against epsilon and against dt (log-log)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    e = sorted((r["epsilon"], r["rel_error"]) for r in rows if r["dt"] == 0.05)
+    d = sorted((r["dt"], r["rel_error"]) for r in rows if r["epsilon"] == 1e-5)
+    for ax, pts, label in ((axes[0], e, "epsilon"), (axes[1], d, "dt (s)")):
+        if pts:
+            ax.loglog(*zip(*pts, strict=True), "o-")
+        ax.set(xlabel=label, ylabel="max relative eigenvalue error")
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)
+
+
+def plot_radius(path: Path, rows: list[dict]) -> None:
+    """Measured circle radius against the derived prediction and the paper's value."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for dims, marker in ((2, "o"), (3, "s")):
+        sel = [r for r in rows if r["dims"] == dims]
+        ax.plot([r["n"] for r in sel], [r["measured_radius"] / r["predicted_radius"]
+                                        for r in sel], marker, label=f"measured / derived {dims}D")
+        ax.plot([r["n"] for r in sel], [r["paper_value"] / r["predicted_radius"] for r in sel],
+                marker, mfc="none", label=f"paper (4.3) / derived {dims}D")
+    ax.set(xscale="log", yscale="log", xlabel="n", ylabel="ratio to 2V^2/(k pi)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)
+
+
+def plot_census(path: Path, rows: list[dict]) -> None:
+    """Outcome fractions per n with 95 % intervals."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    outcomes = sorted({r["outcome"] for r in rows})
+    ns = sorted({r["n"] for r in rows})
+    width = 0.8 / max(1, len(outcomes))
+    for j, outcome in enumerate(outcomes):
+        sel = {r["n"]: r for r in rows if r["outcome"] == outcome}
+        x = np.arange(len(ns)) + j * width
+        f = np.array([sel[m]["fraction"] for m in ns])
+        lo = f - np.array([sel[m]["ci_low"] for m in ns])
+        hi = np.array([sel[m]["ci_high"] for m in ns]) - f
+        ax.bar(x, f, width, yerr=[lo, hi], capsize=3, label=outcome)
+    ax.set_xticks(np.arange(len(ns)) + 0.4 - width / 2, [str(m) for m in ns])
+    ax.set(xlabel="n", ylabel="fraction of runs", ylim=(0, 1.05))
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)

@@ -103,7 +103,7 @@ def test_validate_cli(tmp_path, capsys):
     code = main(["validate", "nuav", "--quick", "--json", "--out", str(tmp_path), "--quiet"])
     rows = json.loads(capsys.readouterr().out)
     assert code == 0 and [r["n"] for r in rows] == [2, 3, 4]
-    assert (tmp_path / "nuav.csv").exists()
+    assert (tmp_path / "nuav.csv").exists() and (tmp_path / "figures" / "nuav.png").exists()
 
 
 @pytest.mark.parametrize(("argv", "needle"), [

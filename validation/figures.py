@@ -1,0 +1,76 @@
+"""Figures of the validation experiments (drawn by :mod:`stability.plotting`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.linalg import expm
+
+from stability import compiled
+from stability.linear import STATE_NAMES, eigen_locus
+from stability.outputs import write_atomic
+from stability.plotting import (
+    plot_census,
+    plot_convergence,
+    plot_loci,
+    plot_overlay,
+    plot_pole_map,
+    plot_radius,
+)
+from validation import eigen_fit
+from validation.pair import pair_relative_trajectory
+
+
+def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) -> list[Path]:
+    """Convergence plot, linear/nonlinear overlay, pole map and loci."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    p = out / "eigen_convergence.png"
+    write_atomic(p, lambda tmp: plot_convergence(tmp, rows))
+    paths.append(p)
+    x_eq = compiled.equilibrium_point()(V, k)
+    direction = np.random.default_rng(eigen_fit.DIRECTION_SEED).uniform(-1, 1, 6)
+    scale = np.array([x_eq[0], 1, 1, 1, 1, 1])
+    x0 = x_eq + 1e-2 * direction * scale
+    t, rel = pair_relative_trajectory(x0, V, k, 0.05, 200.0, 1.0)
+    J = compiled.relative_jacobian()(x_eq, (V, V, k, k))
+    lin = np.array([expm(J * s) @ (x0 - x_eq) for s in t])
+    p = out / "eigen_overlay.png"
+    write_atomic(p, lambda tmp: plot_overlay(tmp, t, rel - x_eq, lin, STATE_NAMES))
+    paths.append(p)
+    fitted = np.array([complex(*e) for e in rows[0]["fitted"]]) if rows else np.zeros(0)
+    p = out / "eigen_poles.png"
+    write_atomic(p, lambda tmp: plot_pole_map(tmp, {
+        "derived": compiled.closed_form_eigenvalues()(V, k), "fitted (simulation)": fitted},
+        title=f"two-UAV poles, V={V:g}, k={k:g}"))
+    paths.append(p)
+    loci = {
+        "k": eigen_locus("k", np.linspace(0.2, 3.0, 15), V=V),
+        "V2": eigen_locus("V2", np.linspace(5.0, 60.0, 23), V=V, k=k),
+        "eta_max": eigen_locus("eta_max", np.linspace(0.2, 3.0, 15), V=V, k=k),
+    }
+    p = out / "eigen_loci.png"
+    write_atomic(p, lambda tmp: plot_loci(tmp, loci))
+    paths.append(p)
+    return paths
+
+
+def experiment_figures(name: str, rows: list[dict], out: Path) -> list[Path]:
+    """The figures of one experiment under ``out/figures``."""
+    fig_dir = out / "figures"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    if name == "eigen":
+        return eigen_figures(rows, fig_dir)
+    p = fig_dir / f"{name}.png"
+    if name == "radius":
+        write_atomic(p, lambda tmp: plot_radius(tmp, rows))
+    elif name == "census":
+        write_atomic(p, lambda tmp: plot_census(tmp, rows))
+    elif name == "nuav":
+        spectra = {f"n={r['n']}": np.array([complex(*e) for e in r["eigenvalues"]])
+                   for r in rows}
+        write_atomic(p, lambda tmp: plot_pole_map(tmp, spectra, "n-UAV rotating-frame spectrum"))
+    else:
+        return []
+    return [p]
