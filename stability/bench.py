@@ -6,6 +6,8 @@ default mode is measured (RK4, rules at every stage). The baseline is
 large cases it is timed on a subset of runs (batch) or extrapolated from a subset of UAVs
 (its cost per UAV is linear in N), which the ``baseline_note`` of each row states.
 
+Every figure is the best of three timings, for ours and for the baseline alike.
+
 Density: the swarm cases place N UAVs uniformly in a square sized for about 12 neighbours
 within the sensor range, so the neighbour search, not an all-to-all sensing, is measured.
 """
@@ -82,15 +84,23 @@ def _prepare(sc: Scenario, runs: int) -> tuple[SwarmModel, np.ndarray, RunStream
     return m, X, streams
 
 
+REPEATS = 3  # every timing is the best of REPEATS (the machine is shared: noise is one-sided)
+
+
 def _time_ours(m: SwarmModel, X: np.ndarray, streams: RunStreams, steps: int) -> float:
     keys = streams.follow_keys().reshape(m.M)
     noise = np.zeros((m.M, 3))
-    start = time.perf_counter()
-    for s in range(steps):
-        pairs = m.pairs_for_step(X, noise, s)
-        ctx = StepContext(pairs, noise, keys, X[:, 3], X[:, 4])
-        X = m.step(X, ctx)
-    return time.perf_counter() - start
+    best = np.inf
+    for _ in range(REPEATS):
+        Y = X.copy()
+        m._pairs_cache = (-1, None)
+        start = time.perf_counter()
+        for s in range(steps):
+            pairs = m.pairs_for_step(Y, noise, s)
+            ctx = StepContext(pairs, noise, keys, Y[:, 3], Y[:, 4])
+            Y = m.step(Y, ctx)
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 def _time_baseline(m: SwarmModel, X: np.ndarray, streams: RunStreams, n_runs: int | None,
@@ -104,15 +114,19 @@ def _time_baseline(m: SwarmModel, X: np.ndarray, streams: RunStreams, n_runs: in
     noise = np.zeros((m.M, 3))
     pairs = m.pairs_for_step(X, noise)
     ctx = StepContext(pairs, noise, keys, X[:, 3], X[:, 4])
-    if n_uavs is None:
-        runs = range(n_runs if n_runs is not None else m.B)
+    best = np.inf
+    for _ in range(REPEATS):
         start = time.perf_counter()
-        baseline_step(m, X, ctx, runs)
-        return time.perf_counter() - start, len(runs) * m.N
-    start = time.perf_counter()
-    for _ in range(4):
-        baseline_commands(m, X, ctx, 0, range(n_uavs))
-    return time.perf_counter() - start, n_uavs
+        if n_uavs is None:
+            runs = range(n_runs if n_runs is not None else m.B)
+            baseline_step(m, X, ctx, runs)
+            agents = len(runs) * m.N
+        else:
+            for _ in range(4):
+                baseline_commands(m, X, ctx, 0, range(n_uavs))
+            agents = n_uavs
+        best = min(best, time.perf_counter() - start)
+    return best, agents
 
 
 def run_bench(quick: bool = False) -> list[BenchRow]:
@@ -130,7 +144,7 @@ def run_bench(quick: bool = False) -> list[BenchRow]:
             tb, agents = _time_baseline(m, X, streams, None, None)
             note = "full step"
         else:
-            sample = 20 if quick else 50
+            sample = 10 if quick else 30
             tb, agents = _time_baseline(m, X, streams, None, sample)
             note = f"{sample} of {n} UAVs timed (cost per UAV is linear in N)"
         base = agents / tb
@@ -143,7 +157,7 @@ def run_bench(quick: bool = False) -> list[BenchRow]:
     _time_ours(m, X, streams, 1)
     t = _time_ours(m, X, streams, steps)
     ours = runs * m.N * steps / t
-    sample = 5 if quick else 20
+    sample = 3 if quick else 10
     tb, agents = _time_baseline(m, X, streams, sample, None)
     base = agents / tb
     rows.append(BenchRow(f"batch {runs} x N=20", m.N, runs, steps, ours, base, ours / base,

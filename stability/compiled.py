@@ -12,6 +12,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from derivations import agent
 from derivations.equilibrium import derive_circular_equilibrium, derive_load_limited_equilibrium
 from derivations.linearize import derive_linearization, derive_load_limited_linearization
 from derivations.relative import close_loop, derive_relative_model, equal_uavs
@@ -27,6 +28,15 @@ def _vector_fn(args: tuple, expr: sp.Matrix) -> ArrayFn:
         return np.asarray(fn(*values), dtype=float).reshape(expr.shape).squeeze()
 
     return call
+
+
+@lru_cache(maxsize=1)
+def agent_kinematics() -> Callable[..., list[np.ndarray]]:
+    """``(psi, theta, V, eta_H, eta_V) -> [x', y', z', psi', theta']``: the agent model (1)-(5),
+    vectorised over arrays (the simulator's kinematics)."""
+    psi, theta, V_, eta_H, eta_V = sp.symbols("psi theta V eta_H eta_V", real=True)
+    expr = list(agent.kinematics(psi, theta, V_, eta_H, eta_V))
+    return sp.lambdify((psi, theta, V_, eta_H, eta_V), expr, modules="numpy", cse=True)
 
 
 @lru_cache(maxsize=1)

@@ -28,6 +28,34 @@ class PairList:
     J: np.ndarray
 
 
+@dataclass(frozen=True)
+class SplitPairs:
+    """The pairs of one step split once by group membership (which never changes):
+    ``own`` (same group) and ``alien`` (different groups)."""
+
+    own: PairList
+    alien: PairList
+
+    @property
+    def I(self) -> np.ndarray:
+        return np.concatenate([self.own.I, self.alien.I])
+
+    @property
+    def J(self) -> np.ndarray:
+        return np.concatenate([self.own.J, self.alien.J])
+
+    @property
+    def same(self) -> np.ndarray:
+        return np.concatenate([np.ones(len(self.own.I), bool), np.zeros(len(self.alien.I), bool)])
+
+
+def split_by_group(pairs: PairList, group: np.ndarray) -> SplitPairs:
+    """Split ``pairs`` into same-group and other-group pairs (order kept within each)."""
+    same = group[pairs.I] == group[pairs.J]
+    return SplitPairs(PairList(pairs.I[same], pairs.J[same]),
+                      PairList(pairs.I[~same], pairs.J[~same]))
+
+
 @lru_cache(maxsize=16)
 def all_pairs(runs: int, n: int) -> PairList:
     """Every ordered pair ``i != j`` inside each run (cached: it depends on the shape only)."""

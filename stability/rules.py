@@ -34,8 +34,6 @@ class Perception:
         Perceived offsets ``P_J + noise_J - P_I``, component-first: shape ``(3, pairs)``.
     dist
         ``|D|``.
-    same
-        Whether ``J`` belongs to ``I``'s group.
     size
         Number of UAVs ``M``.
     """
@@ -44,13 +42,7 @@ class Perception:
     J: np.ndarray
     D: np.ndarray
     dist: np.ndarray
-    same: np.ndarray
     size: int
-
-    def subset(self, mask: np.ndarray) -> Perception:
-        """The pairs selected by ``mask``."""
-        return Perception(self.I[mask], self.J[mask], self.D[:, mask], self.dist[mask],
-                          self.same[mask], self.size)
 
 
 def segment_sum(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
@@ -58,17 +50,28 @@ def segment_sum(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
     return np.bincount(index, weights=values, minlength=size).astype(float, copy=False)
 
 
+def offset_sums(p: Perception, mask: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Sum of the offsets (shape ``(3, M)``) of each UAV's pairs (all, or those selected by
+    ``mask``), and their count."""
+    idx = p.I if mask is None else p.I[mask]
+    D = p.D if mask is None else p.D[:, mask]
+    count = np.bincount(idx, minlength=p.size).astype(float)
+    return np.vstack([segment_sum(idx, D[c], p.size) for c in range(3)]), count
+
+
+def as_mean(total: np.ndarray, count: np.ndarray) -> np.ndarray:
+    """``total / count`` where ``count > 0``, else zero."""
+    return np.divide(total, count, out=np.zeros_like(total), where=count > 0)
+
+
 def mean_offset(p: Perception, mask: np.ndarray | None = None
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Offset (shape ``(3, M)``) from each UAV to the centroid of its pairs (all, or those
     selected by ``mask``), and their count. UAVs with no pair get a zero offset, count 0.
     """
-    idx = p.I if mask is None else p.I[mask]
-    D = p.D if mask is None else p.D[:, mask]
-    count = np.bincount(idx, minlength=p.size).astype(float)
-    offset = np.vstack([segment_sum(idx, D[c], p.size) for c in range(3)])
-    np.divide(offset, count, out=offset, where=count > 0)
-    return offset, count
+    total, count = offset_sums(p, mask)
+    return as_mean(total, count), count
 
 
 def _select_min(p: Perception, score: np.ndarray) -> np.ndarray:
@@ -76,9 +79,10 @@ def _select_min(p: Perception, score: np.ndarray) -> np.ndarray:
     best = np.full(p.size, np.inf)
     np.minimum.at(best, p.I, score)
     hit = np.nonzero(score == best[p.I])[0]
-    first_j = np.full(p.size, np.iinfo(np.int64).max)
-    np.minimum.at(first_j, p.I[hit], p.J[hit])
-    hit = hit[p.J[hit] == first_j[p.I[hit]]]
+    if len(hit) and np.bincount(p.I[hit], minlength=p.size).max() > 1:  # ties: smallest J
+        first_j = np.full(p.size, np.iinfo(np.int64).max)
+        np.minimum.at(first_j, p.I[hit], p.J[hit])
+        hit = hit[p.J[hit] == first_j[p.I[hit]]]
     chosen = np.full(p.size, -1, dtype=np.int64)
     chosen[p.I[hit]] = hit
     return chosen

@@ -105,9 +105,9 @@ def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
         if e != epoch:
             keys, epoch = streams.follow_keys().reshape(model.M), e
         pairs = model.pairs_for_step(X, noise, s)
-        D = X[pairs.J, :3] - X[pairs.I, :3]
-        tracker.update(pairs.I, pairs.J, np.sqrt(np.einsum("ij,ij->i", D, D)),
-                       model.group[pairs.I] == model.group[pairs.J])
+        I, J = pairs.I, pairs.J
+        D = X[J, :3] - X[I, :3]
+        tracker.update(I, J, np.sqrt(np.einsum("ij,ij->i", D, D)), pairs.same)
         psi_ref = np.where(engaged, psi_ref, X[:, 3])
         theta_ref = np.where(engaged, theta_ref, X[:, 4])
         ctx = StepContext(pairs, noise, keys, psi_ref, theta_ref)

@@ -17,18 +17,28 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from stability import compiled
 from stability.angles import wrap
 from stability.avoidance import avoidance_command
 from stability.errors import InputError
-from stability.neighbours import PairList, all_pairs, kdtree_pairs, uses_kdtree
+from stability.neighbours import (
+    PairList,
+    SplitPairs,
+    all_pairs,
+    kdtree_pairs,
+    split_by_group,
+    uses_kdtree,
+)
 from stability.rules import (
     Perception,
     RuleTargets,
     alignment,
+    as_mean,
     away,
     following,
     mean_offset,
     nearest_pair,
+    offset_sums,
     random_pair,
     toward,
 )
@@ -103,7 +113,7 @@ def initial_state(sc: Scenario, rng: np.random.Generator) -> np.ndarray:
 class StepContext:
     """Inputs held over one step: pairs, perceived-position noise, following keys, memory."""
 
-    pairs: PairList
+    pairs: SplitPairs
     noise: np.ndarray  # (M, 3)
     keys: np.ndarray  # (M,) uint64
     psi_ref: np.ndarray  # (M,) avoidance reference heading ('original')
@@ -153,11 +163,13 @@ class SwarmModel:
         self.rule_used = (self.w_nominal[:5] > 0) | (self.w_alien[:5] > 0)
         if scenario.avoidance == "gca" and scenario.scheme == "cohesion-enhancement":
             self.rule_used[0] |= scenario.w_c_boost > 0
-        self._pairs_cache: tuple[int, PairList | None] = (-1, None)
+        self._pairs_cache: tuple[int, SplitPairs | None] = (-1, None)
+        self._dense_pairs: SplitPairs | None = None
+        self._kinematics = compiled.agent_kinematics()
         self.kdtree = uses_kdtree(self.N, scenario.neighbour_search, scenario.dense_limit)
 
     # --- neighbour pairs -----------------------------------------------------------------
-    def pairs_for_step(self, X: np.ndarray, noise: np.ndarray, step: int = 0) -> PairList:
+    def pairs_for_step(self, X: np.ndarray, noise: np.ndarray, step: int = 0) -> SplitPairs:
         """Pairs that can come within sensing range during the coming step.
 
         With a k-d tree the list is a Verlet list: built with a skin that covers
@@ -166,38 +178,44 @@ class SwarmModel:
         and the skin also covers ``|noise_J| <= sqrt(3) max |noise component|``.
         """
         if not self.kdtree:
-            return all_pairs(self.B, self.N)
+            if self._dense_pairs is None:
+                self._dense_pairs = split_by_group(all_pairs(self.B, self.N), self.group)
+            return self._dense_pairs
         reuse = self.PAIR_REUSE if self.sc.sigma == 0 else 1
         built, cached = self._pairs_cache
         if cached is not None and 0 <= step - built < reuse:
             return cached
         skin = 2.0 * self.sc.V * self.sc.dt * reuse
         skin += np.sqrt(3.0) * float(np.max(np.abs(noise), initial=0.0))
-        pairs = kdtree_pairs(X[:, :3].reshape(self.B, self.N, 3), self.sc.rho + skin + 1e-9)
+        found = kdtree_pairs(X[:, :3].reshape(self.B, self.N, 3), self.sc.rho + skin + 1e-9)
+        pairs = split_by_group(found, self.group)
         self._pairs_cache = (step, pairs)
         return pairs
 
     # --- the rates ------------------------------------------------------------------------
+    def _perceive(self, P: np.ndarray, seen: np.ndarray, pairs: PairList) -> Perception:
+        """Perceived offsets of ``pairs`` kept within rho (every rule and (26)-(31) use only
+        UAVs sensed within rho)."""
+        D = seen[:, pairs.J] - P[:, pairs.I]
+        dist = np.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
+        keep = dist <= self.sc.rho
+        return Perception(pairs.I[keep], pairs.J[keep], D[:, keep], dist[keep], self.M)
+
     def commands(self, X: np.ndarray, ctx: StepContext) -> tuple[np.ndarray, np.ndarray]:
         """Horizontal and vertical accelerations ``(eta_H, eta_V)`` of every UAV."""
         sc = self.sc
         S = np.ascontiguousarray(X.T)  # component-first: contiguous rows
         P, psi, theta = S[:3], S[3], S[4]
-        I, J = ctx.pairs.I, ctx.pairs.J
         seen = P + ctx.noise_t
-        D = seen[:, J] - P[:, I]
-        dist = np.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
-        keep = dist <= sc.rho  # every rule and (26)-(31) use only UAVs sensed within rho
-        I, J, D, dist = I[keep], J[keep], D[:, keep], dist[keep]
-        same = self.group[I] == self.group[J]
-        per = Perception(I, J, D, dist, same, self.M)
-        own = per.subset(same)  # own-group neighbours within rho
-        alien_off, alien_n = mean_offset(per, ~same)
+        own = self._perceive(P, seen, ctx.pairs.own)  # own-group neighbours within rho
+        aliens = self._perceive(P, seen, ctx.pairs.alien)  # aliens within rho
+        alien_off, alien_n = mean_offset(aliens)
         if sc.avoid_reference == "original":
             psi_ref, theta_ref = ctx.psi_ref, ctx.theta_ref
         else:
             psi_ref, theta_ref = psi, theta
-        own_off, own_n = mean_offset(own)  # the group as sensed: scheme decisions
+        own_sum, own_n = offset_sums(own)
+        own_off = as_mean(own_sum, own_n)  # the group as sensed: scheme decisions
         av = avoidance_command(
             mode=sc.avoidance, scheme=sc.scheme, positions=P, psi_ref=psi_ref,
             theta_ref=theta_ref, alien_offset=alien_off, alien_count=alien_n,
@@ -207,12 +225,15 @@ class SwarmModel:
             vertical=self.vertical,
         )
         on_any = self.rule_used
+        # neighbours inside d_min (dispersion) and beyond it (cohesion's default zone)
+        close_sum, close_n = offset_sums(own, own.dist < av.d_min[own.I])
         targets: list[tuple[int, RuleTargets]] = []
         if on_any[0]:
             if sc.cohesion_zone == "all":
                 coh_off, coh_n = own_off, own_n
             else:
-                coh_off, coh_n = mean_offset(own, own.dist >= av.d_min[own.I])
+                coh_n = own_n - close_n
+                coh_off = as_mean(own_sum - close_sum, coh_n)
             targets.append((0, toward(coh_off, coh_n > 0)))
         if on_any[1]:
             pick = random_pair(own, ctx.keys, self.label)
@@ -220,8 +241,7 @@ class SwarmModel:
         if on_any[2]:
             targets.append((2, toward(self.home - P, np.ones(self.M, dtype=bool))))
         if on_any[3]:
-            disp_off, disp_n = mean_offset(own, own.dist < av.d_min[own.I])
-            targets.append((3, away(disp_off, disp_n > 0)))
+            targets.append((3, away(as_mean(close_sum, close_n), close_n > 0)))
         if on_any[4]:
             targets.append((4, alignment(own, psi, theta)))
         W = np.where(av.alien, self.w_alien[:, None], self.w_nominal[:, None])  # (6, M)
@@ -240,16 +260,11 @@ class SwarmModel:
         return eta_H, eta_V
 
     def kinematics(self, X: np.ndarray, eta_H: np.ndarray, eta_V: np.ndarray) -> np.ndarray:
-        """Equations (1)-(5) for all UAVs."""
-        V = self.sc.V
-        psi, theta = X[:, 3], X[:, 4]
-        ct = np.cos(theta)
+        """Equations (1)-(5) for all UAVs: the derived agent model, lambdified."""
         out = np.empty_like(X)
-        out[:, 0] = V * ct * np.cos(psi)
-        out[:, 1] = V * ct * np.sin(psi)
-        out[:, 2] = V * np.sin(theta)
-        out[:, 3] = eta_H / (V * ct)
-        out[:, 4] = eta_V / V
+        rates = self._kinematics(X[:, 3], X[:, 4], self.sc.V, eta_H, eta_V)
+        for c in range(5):
+            out[:, c] = rates[c]
         return out
 
     def rates(self, X: np.ndarray, ctx: StepContext) -> np.ndarray:

@@ -16,7 +16,7 @@ from validation.pair import cohesion_scenario
 from validation.radius import SPACING, SPREAD, WINDOW, classify
 from validation.runner import Row, Task
 
-OUTCOMES = ("single circle", "merged circle", "several radii", "unsettled")
+OUTCOMES = ("single circle", "merged circle", "several radii", "limit cycle", "unsettled")
 
 
 def wilson(successes: int, total: int, z: float = 1.96) -> tuple[float, float]:

@@ -2,8 +2,9 @@
 
 Initial conditions (documented recipe): UAVs uniform in a disc (2D) or ball (3D) of radius
 300 m about the origin, at least 20 m apart, headings uniform in (-pi, pi], level; drawn from
-the run's seed. Each run lasts ``horizon`` seconds; the measurement is taken over the last
-``window`` fraction of it.
+the run's seed. Each run lasts ``horizon`` seconds and is continued, a horizon at a time (up
+to four), while it is not settled; the measurement is taken over the last ``window``
+fraction of a horizon. The reported ``horizon`` is the total run length.
 
 Measured: the circle radius about the centroid (``measured_radius``) and each UAV's own turn
 radius ``V cos(theta)/|psi'|`` (``turn_radius``); under an active load-factor limit the two
@@ -33,6 +34,7 @@ from validation.pair import cohesion_scenario, integrate
 from validation.runner import Row, Task
 
 WINDOW = 0.2
+MAX_EXTENSION = 4  # an unsettled run is continued, a horizon at a time, up to 4 horizons
 SPREAD, SPACING = 300.0, 20.0
 SETTLE_RADIUS, SETTLE_ALTITUDE, SETTLE_PITCH = 0.01, 1.0, 1e-3
 MERGE_DISTANCE = 5.0
@@ -54,14 +56,19 @@ def classify(window: np.ndarray) -> tuple[str, dict[str, float]]:
 
     ``single circle``: settled, every UAV's radius within 2 % of the mean, no two UAVs closer
     than 5 m. ``merged circle``: settled on one circle but some UAVs fly on top of each other
-    (closer than 5 m). ``unsettled``: the settling criterion fails. ``several radii``:
-    settled but the UAVs' radii differ by more than 2 %.
+    (closer than 5 m). ``several radii``: settled but the UAVs' radii differ by more than 2 %.
+    ``limit cycle``: the settling criterion fails by the same amount in both halves of the
+    window (the circle radius oscillates without decaying: a periodic, non-circular motion).
+    ``unsettled``: the criterion fails and the oscillation is still changing (a transient).
     """
     P = window[..., :3]
     c = P.mean(axis=1, keepdims=True)
     r = np.hypot(P[..., 0] - c[..., 0], P[..., 1] - c[..., 1])  # (T, N)
     circle = r.mean(axis=1)
     variation = float((circle.max() - circle.min()) / circle.mean())
+    half = len(circle) // 2
+    first, second = circle[:half], circle[half:]
+    persistence = float(np.ptp(second) / max(np.ptp(first), 1e-300)) if half > 1 else 0.0
     spread_z = float(np.max(P[..., 2].max(axis=1) - P[..., 2].min(axis=1)))
     pitch = float(np.max(np.abs(window[..., 4])))
     last = P[-1]
@@ -69,8 +76,12 @@ def classify(window: np.ndarray) -> tuple[str, dict[str, float]]:
     closest = float(d.min())
     radii_spread = float((r[-1].max() - r[-1].min()) / r[-1].mean())
     metrics = {"radius_variation": variation, "altitude_spread": spread_z, "max_pitch": pitch,
-               "closest_pair": closest, "radii_spread": radii_spread}
+               "closest_pair": closest, "radii_spread": radii_spread,
+               "oscillation_persistence": persistence}
     if variation > SETTLE_RADIUS or spread_z > SETTLE_ALTITUDE or pitch > SETTLE_PITCH:
+        vertical_settled = spread_z <= SETTLE_ALTITUDE and pitch <= SETTLE_PITCH
+        if vertical_settled and variation > SETTLE_RADIUS and persistence > 0.5:
+            return "limit cycle", metrics
         return "unsettled", metrics
     if radii_spread > 0.02:
         return "several radii", metrics
@@ -88,8 +99,15 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
                                    heading_spread_deg=180.0),))
     X0 = initial_state(sc, RunStreams([seed], n_uavs).init[0])
     t, S = integrate(sc, X0, sample_every=10)
+    total = horizon
     window = S[t >= (1 - WINDOW) * horizon]
     outcome, metrics = classify(window)
+    while outcome == "unsettled" and total < MAX_EXTENSION * horizon:
+        t2, S2 = integrate(sc, S[-1], sample_every=10)  # run on, one more horizon
+        t, S = t2[1:] + total, S2[1:]
+        total += horizon
+        window = S[t >= total - WINDOW * horizon]
+        outcome, metrics = classify(window)
     P = window[-1, :, :3]
     c = P.mean(axis=0)
     radius = float(np.mean(np.hypot(P[:, 0] - c[0], P[:, 1] - c[1])))
@@ -104,7 +122,7 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
     printed = float(paper.STEADY_STATE_43.expr.subs(printed_values))
     return [{
         "n": n_uavs, "speed": V, "gain": gain, "weight": weight, "eta_max": eta_max,
-        "dims": dims, "seed": seed, "horizon": horizon, "window": WINDOW,
+        "dims": dims, "seed": seed, "horizon": total, "window": WINDOW,
         "measured_radius": radius, "predicted_radius": pred,
         "rel_error": abs(radius - pred) / pred,
         "turn_radius": turn_radius, "turn_rel_error": abs(turn_radius - pred) / pred,

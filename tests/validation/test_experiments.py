@@ -53,7 +53,7 @@ def test_load_limited_radius():
     assert row["predicted_radius"] == pytest.approx(400.0)
     assert row["eta_H"] == pytest.approx(1.0, rel=1e-9)
     assert row["turn_rel_error"] < 1e-9
-    assert row["outcome"] == "unsettled" and row["radius_variation"] > 0.01
+    assert row["outcome"] == "limit cycle" and row["radius_variation"] > 0.01
 
 
 def test_census_fractions_and_intervals():
