@@ -592,10 +592,13 @@ def _item_31_and_section5() -> list[ErratumResult]:
             equation="section 5.2 parameters",
             verdict="ambiguous",
             printed=paper.SECTION_5["5.2 parameters"].latex,
-            derived="H_min, V_min: read as the horizontal and vertical boundary limits of the "
-            "cohesion-enhancement scheme",
-            consequence="H_min and V_min are never defined; the reading matters only for "
-            "Scheme 2 and is a parameter of the simulator",
+            derived="H_min, V_min: undefined; the cohesion-enhancement boundary is a "
+            "parameter (boundary_h, boundary_v; 200 m and 100 m by default)",
+            consequence="H_min and V_min are never defined. Read as the horizontal and vertical "
+            "boundary of the cohesion-enhancement scheme, 600 m and 300 m would never be "
+            "crossed by groups whose C_max stays well below 600 m (section 5.3), so Scheme 2 "
+            "would behave exactly like Scheme 1, contradicting Table 1. The boundary is "
+            "therefore a documented parameter, and Table 1's sensitivity to it is measured",
             evidence="no definition in the nomenclature or the text",
         ),
         ErratumResult(

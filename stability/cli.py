@@ -233,6 +233,78 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _side_by_side(name: str, rows: list[dict]) -> str:
+    """A Markdown table of ours against the paper for table1 / table2."""
+    if name == "table1":
+        lines = ["| Z_D (m) | scheme | ours | paper | agree | fractions C / CA / GCA |",
+                 "|---|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| {r['z_offset']:g} | {r['scheme']} | {r['ours']} | {r['paper']} | "
+                         f"{'yes' if r['agree'] else 'no'} | {r['fraction_C']:.2f} / "
+                         f"{r['fraction_CA']:.2f} / {r['fraction_GCA']:.2f} |")
+    else:
+        lines = ["| method | sigma (m) | success fraction [95% CI] | ours | paper | agree |",
+                 "|---|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| {r['method']} | {r['sigma']:g} | {r['success_fraction']:.2f} "
+                         f"[{r['ci_low']:.2f}, {r['ci_high']:.2f}] | {r['ours']} | "
+                         f"{r['paper']} | {'yes' if r['agree'] else 'no'} |")
+    return "\n".join(lines) + "\n"
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from stability.outputs import write_atomic
+    from validation import reproduce
+    from validation.reproduce_figures import curve_figures, trajectory_figures
+    from validation.runner import run_tasks
+
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
+    if args.seeds is not None and args.seeds < 1:
+        raise InputError(f"--seeds must be at least 1, got {args.seeds!r}")
+    out = None
+    if args.out is not None:
+        out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise InputError(f"--out must be a directory, got the file {args.out!r}")
+        out.mkdir(parents=True, exist_ok=True)
+    names = list(reproduce.NAMES) if args.what == "all" else (
+        [] if args.what == "figures" else [args.what])
+    results = {}
+    for name in names:
+        results[name] = run_tasks(name, reproduce.tasks(name, args.quick, args.seeds), out,
+                                  jobs=args.jobs, progress=None if not args.quiet else False)
+    claims = reproduce.claims_summary(results)
+    if out is not None:
+        for name in ("table1", "table2"):
+            if name in results:
+                write_atomic(out / f"{name}_side_by_side.md",
+                             lambda p, n=name: p.write_text(_side_by_side(n, results[n])))
+        if claims:
+            write_atomic(out / "claims.json", lambda p: p.write_text(json.dumps(claims,
+                                                                                indent=1)))
+        if args.what in ("figures", "all"):
+            trajectory_figures(out / "figures", quick=args.quick)
+        curve_figures(results, out / "figures")
+    elif args.what == "figures":
+        raise InputError("reproduce figures needs --out DIR")
+    if args.json:
+        payload = results[names[0]] if len(names) == 1 else {**results, "claims": claims}
+        print(json.dumps(payload, indent=1, allow_nan=False, default=_json_default))
+        return 0
+    for name, rows in results.items():
+        if name in ("table1", "table2"):
+            print(f"== {name}\n" + _side_by_side(name, rows))
+        else:
+            print(f"== {name}: {len(rows)} rows")
+    for c in claims:
+        print(f"claim {c['claim']}: {'holds' if c['holds'] else 'does not hold'} "
+              f"(measured {c['measured']}; {c['criterion']})")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``swarmstab`` command."""
     parser = _Parser(prog="swarmstab", description=__doc__.splitlines()[0])
@@ -283,6 +355,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gain", type=_positive("gain"), default=None, help="radius: gain k")
     p.add_argument("--seed", type=int, default=None, help="radius: seed of the initial state")
     p.set_defaults(run=_cmd_validate)
+
+    p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
+                       epilog="an interrupted run with --out resumes from the rows written")
+    p.add_argument("what", choices=["table1", "table2", "fig14", "sensor-range", "sensitivity",
+                                    "figures", "all"])
+    p.add_argument("--json", action="store_true", help="print the rows as JSON")
+    p.add_argument("--out", metavar="DIR", help="write rows, side-by-side tables and figures")
+    p.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
+    p.add_argument("--seeds", type=int, default=None, help="Monte Carlo runs per cell")
+    p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=_cmd_reproduce)
 
     p = sub.add_parser("bench", help="simulator agent-steps/s against the Python-loop baseline")
     p.add_argument("--quick", action="store_true", help="fewer steps (about 10 s)")

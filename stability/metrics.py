@@ -91,11 +91,13 @@ class CollisionTracker:
         self.ever: np.ndarray = np.zeros(0, dtype=np.int64)
         self._current: np.ndarray = np.zeros(0, dtype=np.int64)
         self.min_separation = np.full(runs, np.inf)
+        self.min_between = np.full(runs, np.inf)
 
     def update(self, I: np.ndarray, J: np.ndarray, dist: np.ndarray, same: np.ndarray) -> None:
         """Record one step; ``I -> J`` are flat directed pairs with true distances ``dist``."""
         if len(dist):
             np.minimum.at(self.min_separation, I // self.n, dist)
+            np.minimum.at(self.min_between, I[~same] // self.n, dist[~same])
         hit = (dist < self.radius) & (I < J)
         size = self.runs * self.n
         keys = I[hit] * size + J[hit]

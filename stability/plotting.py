@@ -164,3 +164,21 @@ def plot_census(path: Path, rows: list[dict]) -> None:
     fig.tight_layout()
     fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
     plt.close(fig)
+
+
+def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str,
+               ylabel: str, title: str, bands: dict[str, tuple[np.ndarray, np.ndarray]]
+               | None = None) -> None:
+    """Labelled curves ``label -> (x, y)``, optionally with shaded bands ``(low, high)``."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for label, (x, y) in series.items():
+        line, = ax.plot(x, y, "o-", label=label)
+        if bands and label in bands:
+            lo, hi = bands[label]
+            ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2)
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
+    plt.close(fig)

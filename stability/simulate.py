@@ -31,7 +31,8 @@ class SimulationResult:
         Group index of each UAV, shape ``(N,)``.
     series
         Frame metrics (see :mod:`stability.metrics`).
-    min_separation, collisions, collisions_within, collisions_between, safety
+    min_separation, min_separation_between, collisions, collisions_within,
+    collisions_between, safety
         Per-run values from the per-step pair distances (events: a pair entering the
         collision radius).
     """
@@ -43,6 +44,7 @@ class SimulationResult:
     group: np.ndarray
     series: dict[str, np.ndarray]
     min_separation: np.ndarray
+    min_separation_between: np.ndarray
     collisions: np.ndarray
     collisions_within: np.ndarray
     collisions_between: np.ndarray
@@ -66,6 +68,8 @@ class SimulationResult:
             "collisions_within": int(self.collisions_within[run]),
             "collisions_between": int(self.collisions_between[run]),
             "min_separation": float(self.min_separation[run]),
+            "min_separation_between": float(self.min_separation_between[run])
+            if len(names) > 1 else None,
             "safety": float(self.safety[run]),
             "order_mean": [float(v) for v in np.mean(s["order"][run], axis=0)],
             "heading_deviation_max_deg": [float(v) for v in
@@ -130,6 +134,7 @@ def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
         group=lay.group,
         series=series,
         min_separation=tracker.min_separation,
+        min_separation_between=tracker.min_between,
         collisions=tracker.events,
         collisions_within=tracker.events_within,
         collisions_between=tracker.events_between,

@@ -1,0 +1,182 @@
+"""Reproductions of the paper's section 5: Table 1, Table 2, Figure 14 and the sensor-range
+claims, each as a Monte Carlo over seeds (one vectorised batch per cell) next to the paper.
+
+Parameters the paper leaves unstated are those of the presets (:mod:`stability.scenario`):
+gain k = 2, groups of 6, initial spread 150 m, collision radius 10 m, the cohesion-enhancement
+boundary 200 m / 100 m; the structure radius of the C/CA/GCA criterion is 300 m. The
+``sensitivity`` task reruns Table 1 cells over k, group size and structure radius.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from stability.scenario import PRESETS, Scenario, Weights
+from stability.simulate import simulate
+from validation import paper_data
+from validation.census import wilson
+from validation.outcomes import STRUCTURE_RADIUS, table1_outcomes, table2_success
+from validation.runner import Row, Task
+
+SCHEMES = {1: "basic", 2: "cohesion-enhancement", 3: "conflict-free"}
+CLASSES = ("C", "CA", "GCA")
+
+
+def _fractions(labels: list[str], classes: tuple[str, ...]) -> dict[str, float]:
+    return {c: labels.count(c) / len(labels) for c in classes}
+
+
+def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: float = 2.0,
+                size: int = 6, structure_radius: float = STRUCTURE_RADIUS) -> list[Row]:
+    """One cell of Table 1: ``seeds`` runs of ``gca-3d`` at Z_D = ``z_offset``."""
+    base = PRESETS["gca-3d"]
+    sc = replace(base, z_offset=z_offset, scheme=SCHEMES[scheme], horizon=horizon, k=k,
+                 groups=tuple(replace(g, size=size) for g in base.groups))
+    result = simulate(sc, seeds=list(range(seeds)))
+    labels = table1_outcomes(result, structure_radius)
+    frac = _fractions(labels, CLASSES)
+    ours = max(CLASSES, key=lambda c: (frac[c], -CLASSES.index(c)))
+    paper = paper_data.table1()[(float(z_offset), scheme)]
+    lo, hi = wilson(labels.count(paper), seeds)
+    return [{"z_offset": z_offset, "scheme": scheme, "scheme_name": SCHEMES[scheme],
+             "ours": ours, "paper": paper, "agree": ours == paper,
+             "fraction_C": frac["C"], "fraction_CA": frac["CA"], "fraction_GCA": frac["GCA"],
+             "fraction_paper_outcome": labels.count(paper) / seeds,
+             "ci_low_paper_outcome": lo, "ci_high_paper_outcome": hi,
+             "seeds": seeds, "first_seed": 0, "horizon": horizon, "gain": k,
+             "group_size": size, "structure_radius": structure_radius}]
+
+
+def table2_cell(method: str, sigma: float, seeds: int, horizon: float) -> list[Row]:
+    """One cell of Table 2: GCA (``gca-3d``) or ICA (``ica-3d``) at noise ``sigma``."""
+    sc = replace(PRESETS["gca-3d" if method == "GCA" else "ica-3d"], sigma=sigma,
+                 horizon=horizon)
+    result = simulate(sc, seeds=list(range(seeds)))
+    ok = [table2_success(float(result.min_separation_between[b]), result.series["c_max"][b],
+                         sc.rho) for b in range(seeds)]
+    frac = sum(ok) / seeds
+    lo, hi = wilson(sum(ok), seeds)
+    paper = paper_data.table2()[(method, float(sigma))]
+    ours = frac >= 0.5
+    return [{"method": method, "sigma": sigma, "success_fraction": frac, "ci_low": lo,
+             "ci_high": hi, "ours": "Yes" if ours else "No", "paper": "Yes" if paper else "No",
+             "agree": ours == paper, "collision_free_fraction":
+             float(np.mean(result.collisions_between == 0)),
+             "median_min_between": float(np.median(result.min_separation_between)),
+             "seeds": seeds, "first_seed": 0, "horizon": horizon}]
+
+
+def fig14_point(w_c: float, w_d: float, w_h: float, seeds: int, horizon: float) -> list[Row]:
+    """Flock size (mean distance to the centroid, averaged over the second half of the run)
+    of one group of the section 5.2 setting without aliens."""
+    base = PRESETS["gca-3d"]
+    sc = replace(base, avoidance="none", groups=(base.groups[0],), horizon=horizon,
+                 weights=Weights(w_c=w_c, w_d=w_d, w_h=w_h, w_f=base.weights.w_f, w_a=0.0))
+    result = simulate(sc, seeds=list(range(seeds)))
+    half = result.times >= horizon / 2
+    size = result.series["flock_size"][:, half, 0].mean(axis=1)
+    return [{"w_c": w_c, "w_d": w_d, "w_h": w_h, "flock_size": float(size.mean()),
+             "flock_size_std": float(size.std()), "c_max": float(
+                 result.series["c_max"][:, half, 0].max(axis=1).mean()),
+             "seeds": seeds, "first_seed": 0, "horizon": horizon}]
+
+
+def sensor_range_cell(method: str, rho: float, seeds: int, horizon: float) -> list[Row]:
+    """Success (Table 1 class GCA for GCA with Scheme 3; no between-group collision for ICA)
+    against the decision sensor range rho."""
+    if method == "GCA":
+        sc: Scenario = replace(PRESETS["gca-3d"], scheme="conflict-free", rho=rho,
+                               z_offset=20.0, horizon=horizon)
+    else:
+        sc = replace(PRESETS["ica-3d"], rho=rho, horizon=horizon)
+    result = simulate(sc, seeds=list(range(seeds)))
+    if method == "GCA":
+        ok = [o == "GCA" for o in table1_outcomes(result)]
+    else:
+        ok = list(result.collisions_between == 0)
+    lo, hi = wilson(sum(ok), seeds)
+    s = [result.summary(b) for b in range(seeds)]
+    return [{"method": method, "rho": rho, "success_fraction": sum(ok) / seeds, "ci_low": lo,
+             "ci_high": hi, "mean_heading_deviation_deg": float(np.mean(
+                 [max(x["heading_deviation_max_deg"]) for x in s])),
+             "mean_pitch_deviation_deg": float(np.mean(
+                 [max(x["pitch_deviation_max_deg"]) for x in s])),
+             "seeds": seeds, "first_seed": 0, "horizon": horizon}]
+
+
+def tasks(name: str, quick: bool = False, seeds: int | None = None) -> list[Task]:
+    """The tasks of one reproduction (``table1``, ``table2``, ``fig14``, ``sensor-range``,
+    ``sensitivity``)."""
+    n = seeds or (3 if quick else 20)
+    horizon = 110.0 if quick else 160.0
+    if name == "table1":
+        zs = [0.0, 25.0, 50.0] if quick else [5.0 * i for i in range(11)]
+        return [Task(f"z={z:g},scheme={s},seeds={n}", table1_cell,
+                     dict(z_offset=z, scheme=s, seeds=n, horizon=horizon))
+                for z in zs for s in (1, 2, 3)]
+    if name == "table2":
+        sig = [0.0, 40.0] if quick else [0.0, 10.0, 20.0, 30.0, 40.0]
+        return [Task(f"{m},sigma={g:g},seeds={n}", table2_cell,
+                     dict(method=m, sigma=g, seeds=n, horizon=horizon))
+                for m in ("GCA", "ICA") for g in sig]
+    if name == "fig14":
+        wcs = [0.2, 0.6] if quick else [0.1, 0.2, 0.3, 0.4, 0.6, 0.8, 1.0]
+        grid = [(c, d, 0.5) for d in ((0.5,) if quick else (0.3, 0.5, 0.7)) for c in wcs]
+        grid += [] if quick else [(c, 0.5, h) for h in (0.3, 0.7) for c in wcs]
+        return [Task(f"w_c={c:g},w_d={d:g},w_h={h:g},seeds={n}", fig14_point,
+                     dict(w_c=c, w_d=d, w_h=h, seeds=n, horizon=2 * horizon))
+                for c, d, h in grid]
+    if name == "sensor-range":
+        rhos = [150.0, 600.0] if quick else [150.0, 200.0, 300.0, 400.0, 500.0, 600.0]
+        return [Task(f"{m},rho={r:g},seeds={n}", sensor_range_cell,
+                     dict(method=m, rho=r, seeds=n, horizon=horizon))
+                for m in ("GCA", "ICA") for r in rhos]
+    if name == "sensitivity":
+        zs = [25.0] if quick else [0.0, 25.0, 50.0]
+        variants = [dict(k=1.0), dict(k=4.0), dict(size=4), dict(size=8),
+                    dict(structure_radius=200.0), dict(structure_radius=450.0)]
+        if quick:
+            variants = variants[:1]
+        return [Task(f"z={z:g},scheme={s},{'-'.join(f'{a}={b}' for a, b in v.items())}",
+                     table1_cell, dict(z_offset=z, scheme=s, seeds=n, horizon=horizon, **v))
+                for v in variants for z in zs for s in (1, 2, 3)]
+    raise ValueError(name)
+
+
+NAMES = ("table1", "table2", "fig14", "sensor-range", "sensitivity")
+
+
+def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
+    """Which of the prose claims (``validation/data/claims.csv``) hold in our runs."""
+    claims = paper_data.claims()
+    out: list[Row] = []
+    sr = results.get("sensor-range", [])
+
+    def success(method: str, rho: float) -> float | None:
+        hit = [r["success_fraction"] for r in sr if r["method"] == method and r["rho"] == rho]
+        return hit[0] if hit else None
+
+    for cid, method, rho, want in (("ica-sensor-range", "ICA", 300.0, False),
+                                   ("gca-sensor-range", "GCA", 150.0, True)):
+        f = success(method, rho)
+        if f is not None:
+            out.append({"claim": cid, "source": claims[cid]["source"], "measured": f,
+                        "holds": (f >= 0.5) == want, "criterion": f"success fraction at "
+                        f"rho = {rho:g} {'>=' if want else '<'} 0.5"})
+    t2 = results.get("table2", [])
+    for cid, method in (("gca-noise", "GCA"), ("ica-noise", "ICA")):
+        rows = sorted((r for r in t2 if r["method"] == method), key=lambda r: r["sigma"])
+        if rows:
+            limit = max([r["sigma"] for r in rows if r["ours"] == "Yes"], default=None)
+            out.append({"claim": cid, "source": claims[cid]["source"], "measured": limit,
+                        "holds": limit == float(claims[cid]["value"]),
+                        "criterion": "largest sigma with success fraction >= 0.5"})
+    f14 = [r for r in results.get("fig14", []) if r["w_d"] == 0.5 and r["w_h"] == 0.5]
+    if f14:
+        best = min(f14, key=lambda r: r["flock_size"])
+        out.append({"claim": "fig14-w_c", "source": claims["fig14-w_c"]["source"],
+                    "measured": best["w_c"], "holds": 0.2 <= best["w_c"] <= 0.4,
+                    "criterion": "w_c of the smallest flock at w_d = w_h = 0.5"})
+    return out

@@ -1,0 +1,111 @@
+"""Our versions of the paper's figures: trajectories (Figures 5, 7, 9, 12, 15-18, 20, 21) and
+the curves of Figures 14, 19/22 and 23 from the reproduction rows.
+
+Not regenerated: the snapshot panels (Figures 6, 8, 10, 11), which show the same trajectories
+at a few instants, and Figure 13 (accelerations), whose content the radius validation reports
+as numbers (|eta_H| and the vertical acceleration at the steady circle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from stability.outputs import write_atomic
+from stability.plotting import plot_lines, plot_simulation
+from stability.scenario import PRESETS, Scenario
+from stability.simulate import simulate
+
+
+def trajectory_cases() -> dict[str, Scenario]:
+    """The trajectory figures and the scenario each one shows."""
+    g3, i3 = PRESETS["gca-3d"], PRESETS["ica-3d"]
+    return {
+        "fig05_gca_2d_head_on": PRESETS["gca-2d-head-on"],
+        "fig07_gca_2d_crossing": PRESETS["gca-2d-crossing"],
+        "fig09a_ica_2d_case1": PRESETS["ica-2d-case1"],
+        "fig09b_ica_2d_case2": PRESETS["ica-2d-case2"],
+        "fig12_cohesion_3d_circle": PRESETS["cohesion-3d-circle"],
+        "fig15a_scheme1_zd50": replace(g3, z_offset=50.0),
+        "fig15b_scheme1_zd25": replace(g3, z_offset=25.0),
+        "fig16a_scheme2_zd25": replace(g3, z_offset=25.0, scheme="cohesion-enhancement"),
+        "fig16b_scheme2_zd20": replace(g3, z_offset=20.0, scheme="cohesion-enhancement"),
+        "fig17a_scheme3_rho600": replace(g3, z_offset=20.0, scheme="conflict-free"),
+        "fig17b_scheme3_rho300": replace(g3, z_offset=20.0, scheme="conflict-free", rho=300.0,
+                                         d_min=50.0),
+        "fig18a_scheme3_rho150": replace(g3, z_offset=20.0, scheme="conflict-free", rho=150.0,
+                                         d_min=50.0),
+        "fig18b_scheme3_yd-80": replace(g3, z_offset=10.0, scheme="conflict-free",
+                                        y_offset=-80.0),
+        "fig20a_ica_zd15": replace(i3, z_offset=15.0),
+        "fig20b_ica_zd0": replace(i3, z_offset=0.0),
+        "fig21a_ica_rho400": replace(i3, rho=400.0),
+        "fig21b_ica_rho300": replace(i3, rho=300.0),
+    }
+
+
+def trajectory_figures(out: Path, quick: bool = False) -> list[Path]:
+    """Simulate and draw every trajectory figure (quick: the first three, shorter)."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    cases = list(trajectory_cases().items())
+    for name, sc in cases[:3] if quick else cases:
+        if quick:
+            sc = replace(sc, horizon=min(sc.horizon, 60.0))
+        result = simulate(sc)
+        p = out / f"{name}.png"
+        write_atomic(p, lambda tmp, r=result: plot_simulation(r, tmp))
+        paths.append(p)
+    return paths
+
+
+def curve_figures(results: dict[str, list[dict]], out: Path) -> list[Path]:
+    """Figures 14, 19/22 and 23 from reproduction rows that are present."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    f14 = results.get("fig14", [])
+    for label, key, fixed in (("a", "w_d", ("w_h", 0.5)), ("b", "w_h", ("w_d", 0.5))):
+        rows = [r for r in f14 if r[fixed[0]] == fixed[1]]
+        levels = sorted({r[key] for r in rows})
+        series = {}
+        for lev in levels:
+            sel = sorted((r for r in rows if r[key] == lev), key=lambda r: r["w_c"])
+            series[f"{key} = {lev:g}"] = (np.array([r["w_c"] for r in sel]),
+                                         np.array([r["flock_size"] for r in sel]))
+        if series:
+            p = out / f"fig14{label}_flock_size.png"
+            write_atomic(p, lambda tmp, s=series: plot_lines(
+                tmp, s, "w_c", "flock size (m)", "flock size against w_c"))
+            paths.append(p)
+    t2 = results.get("table2", [])
+    if t2:
+        series, bands = {}, {}
+        for method in ("GCA", "ICA"):
+            sel = sorted((r for r in t2 if r["method"] == method), key=lambda r: r["sigma"])
+            if sel:
+                x = np.array([r["sigma"] for r in sel])
+                series[method] = (x, np.array([r["success_fraction"] for r in sel]))
+                bands[method] = (np.array([r["ci_low"] for r in sel]),
+                                 np.array([r["ci_high"] for r in sel]))
+        p = out / "fig23_table2_success.png"
+        write_atomic(p, lambda tmp: plot_lines(tmp, series, "sigma (m)", "success fraction",
+                                               "success against position noise", bands))
+        paths.append(p)
+    sr = results.get("sensor-range", [])
+    if sr:
+        for key, fig in (("success_fraction", "sensor_range_success"),
+                         ("mean_heading_deviation_deg", "fig19_22_heading"),
+                         ("mean_pitch_deviation_deg", "fig19_22_pitch")):
+            series = {}
+            for method in ("GCA", "ICA"):
+                sel = sorted((r for r in sr if r["method"] == method), key=lambda r: r["rho"])
+                if sel:
+                    series[method] = (np.array([r["rho"] for r in sel]),
+                                      np.array([r[key] for r in sel]))
+            p = out / f"{fig}.png"
+            write_atomic(p, lambda tmp, s=series, k=key: plot_lines(
+                tmp, s, "rho (m)", k.replace("_", " "), f"{k.replace('_', ' ')} against rho"))
+            paths.append(p)
+    return paths
