@@ -1,0 +1,95 @@
+"""Reproduction of section 5: data files, outcome criteria on constructed cases, reduced runs."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from stability.cli import main
+from validation import paper_data, reproduce
+from validation.outcomes import STRUCTURE_RADIUS, table1_outcome, table2_success
+
+
+def test_table1_reconstruction_is_complete():
+    t = paper_data.table1()
+    assert set(t) == {(5.0 * i, s) for i in range(11) for s in (1, 2, 3)}
+    assert set(t.values()) <= {"C", "CA", "GCA"}
+    rows = paper_data.read_csv("table1")
+    assert all(r["source"] and r["reading"] for r in rows)
+
+
+def test_table1_reading_matches_the_prose():
+    """Cells the prose of section 5.2 pins down independently of the garbled table."""
+    t = paper_data.table1()
+    assert t[(25.0, 1)] == "CA"  # Figure 15b: Scheme 1 avoids but loses the structure
+    assert t[(25.0, 2)] == "GCA"  # Figure 16a
+    assert t[(20.0, 2)] == "C"  # "below Z_D = 25, Scheme 2 fails"
+    assert t[(50.0, 1)] == "GCA"  # Figure 15a
+    assert all(t[(5.0 * i, 3)] == "GCA" for i in range(11))  # Scheme 3 for all conditions
+
+
+def test_table2_and_claims():
+    t = paper_data.table2()
+    assert max(s for (m, s), ok in t.items() if m == "GCA" and ok) == 30.0
+    assert max(s for (m, s), ok in t.items() if m == "ICA" and ok) == 20.0
+    c = paper_data.claims()
+    assert float(c["ica-sensor-range"]["value"]) == 400.0
+    assert (float(c["fig14-w_c"]["value_high"]), float(c["conclusion-w_c"]["value_high"])) == \
+        (0.4, 0.3)
+
+
+def test_table1_outcome_criteria_on_constructed_cases():
+    calm = np.full((10, 2), 120.0)
+    strayed = calm.copy()
+    strayed[6, 1] = STRUCTURE_RADIUS + 1.0  # one UAV leaves its group for a while
+    assert table1_outcome(1, calm) == "C"
+    assert table1_outcome(0, strayed) == "CA"
+    assert table1_outcome(0, calm) == "GCA"
+    assert table1_outcome(2, strayed) == "C"  # a collision dominates
+
+
+def test_table2_criterion_on_constructed_cases():
+    c_max = np.full((5, 2), 200.0)
+    assert table2_success(25.0, c_max, rho=600.0)
+    assert not table2_success(15.0, c_max, rho=600.0)  # D_min below 20 m
+    c_max[2, 0] = 650.0
+    assert not table2_success(25.0, c_max, rho=600.0)  # a group lost its stability
+
+
+def test_reduced_table1_cell():
+    row = reproduce.table1_cell(25.0, 3, seeds=3, horizon=110.0)[0]
+    assert row["paper"] == "GCA" and row["ours"] in ("C", "CA", "GCA")
+    assert row["fraction_C"] + row["fraction_CA"] + row["fraction_GCA"] == pytest.approx(1.0)
+    assert row["ci_low_paper_outcome"] <= row["fraction_paper_outcome"] <= \
+        row["ci_high_paper_outcome"]
+
+
+def test_reduced_table2_and_fig14_and_sensor_range():
+    t2 = reproduce.table2_cell("ICA", 10.0, seeds=2, horizon=100.0)[0]
+    assert 0.0 <= t2["success_fraction"] <= 1.0 and t2["paper"] == "Yes"
+    f = reproduce.fig14_point(0.3, 0.5, 0.5, seeds=2, horizon=100.0)[0]
+    assert f["flock_size"] > 0
+    s = reproduce.sensor_range_cell("GCA", 300.0, seeds=2, horizon=100.0)[0]
+    assert 0.0 <= s["success_fraction"] <= 1.0
+
+
+def test_reproduce_cli_table1_json(tmp_path, capsys):
+    code = main(["reproduce", "table1", "--quick", "--seeds", "2", "--json", "--quiet",
+                 "--out", str(tmp_path)])
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0
+    for r in rows:
+        assert {"z_offset", "scheme", "ours", "paper"} <= set(r)
+    assert (tmp_path / "table1_side_by_side.md").read_text().count("\n") == len(rows) + 2
+
+
+@pytest.mark.parametrize(("argv", "needle"), [
+    (["reproduce", "table1", "--seeds", "0"], "--seeds must be at least 1"),
+    (["reproduce", "table2", "--jobs", "0"], "--jobs must be at least 1"),
+    (["reproduce", "figures"], "needs --out"),
+])
+def test_reproduce_bad_input(argv, needle, capsys):
+    assert main(argv) == 2
+    assert needle in capsys.readouterr().err
