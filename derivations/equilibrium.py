@@ -14,7 +14,6 @@ import sympy as sp
 from derivations import agent
 from derivations.relative import DerivationStep, close_loop, derive_relative_model, equal_uavs
 from derivations.symbols import (
-    STATE,
     V1,
     V2,
     R,
@@ -288,8 +287,3 @@ def derive_load_limited_equilibrium() -> LoadLimitedEquilibriumResult:
         separation_at_opposition=sp.simplify(family[R].subs(dphi, sp.pi)),
         residual=residual,
     )
-
-
-def saturated_state() -> tuple[sp.Symbol, ...]:
-    """The state order of the load-limited family (same as :data:`STATE`)."""
-    return STATE

@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-import sympy as sp
 
 from derivations.equilibrium import (
     derive_circular_equilibrium,
@@ -157,4 +156,4 @@ def evaluate_eigen(params: EigenParams) -> EigenResult:
     )
 
 
-__all__ = ["EigenParams", "EigenResult", "evaluate_eigen", "sp"]
+__all__ = ["EigenParams", "EigenResult", "evaluate_eigen"]

@@ -4,7 +4,8 @@ claims, each as a Monte Carlo over seeds (one vectorised batch per cell) next to
 Parameters the paper leaves unstated are those of the presets (:mod:`stability.scenario`):
 gain k = 2, groups of 6, initial spread 150 m, collision radius 10 m, the cohesion-enhancement
 boundary 200 m / 100 m; the structure radius of the C/CA/GCA criterion is 300 m. The
-``sensitivity`` task reruns Table 1 cells over k, group size and structure radius.
+``sensitivity`` task reruns Table 1 cells over k, group size, structure radius and the
+boundary read from H_min / V_min (600 m / 300 m).
 """
 
 from __future__ import annotations
@@ -29,11 +30,17 @@ def _fractions(labels: list[str], classes: tuple[str, ...]) -> dict[str, float]:
 
 
 def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: float = 2.0,
-                size: int = 6, structure_radius: float = STRUCTURE_RADIUS) -> list[Row]:
-    """One cell of Table 1: ``seeds`` runs of ``gca-3d`` at Z_D = ``z_offset``."""
+                size: int = 6, structure_radius: float = STRUCTURE_RADIUS,
+                boundary: tuple[float, float] | None = None) -> list[Row]:
+    """One cell of Table 1: ``seeds`` runs of ``gca-3d`` at Z_D = ``z_offset``.
+
+    ``boundary`` overrides the cohesion-enhancement boundary ``(horizontal, vertical)``.
+    """
     base = PRESETS["gca-3d"]
+    bh, bv = boundary if boundary is not None else (base.boundary_h, base.boundary_v)
     sc = replace(base, z_offset=z_offset, scheme=SCHEMES[scheme], horizon=horizon, k=k,
-                 groups=tuple(replace(g, size=size) for g in base.groups))
+                 groups=tuple(replace(g, size=size) for g in base.groups), boundary_h=bh,
+                 boundary_v=bv)
     result = simulate(sc, seeds=list(range(seeds)))
     labels = table1_outcomes(result, structure_radius)
     frac = _fractions(labels, CLASSES)
@@ -46,7 +53,8 @@ def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: flo
              "fraction_paper_outcome": labels.count(paper) / seeds,
              "ci_low_paper_outcome": lo, "ci_high_paper_outcome": hi,
              "seeds": seeds, "first_seed": 0, "horizon": horizon, "gain": k,
-             "group_size": size, "structure_radius": structure_radius}]
+             "group_size": size, "structure_radius": structure_radius,
+             "boundary_h": bh, "boundary_v": bv}]
 
 
 def table2_cell(method: str, sigma: float, seeds: int, horizon: float) -> list[Row]:
@@ -136,7 +144,8 @@ def tasks(name: str, quick: bool = False, seeds: int | None = None) -> list[Task
     if name == "sensitivity":
         zs = [25.0] if quick else [0.0, 25.0, 50.0]
         variants = [dict(k=1.0), dict(k=4.0), dict(size=4), dict(size=8),
-                    dict(structure_radius=200.0), dict(structure_radius=450.0)]
+                    dict(structure_radius=200.0), dict(structure_radius=450.0),
+                    dict(boundary=(600.0, 300.0))]  # H_min, V_min read as the boundary
         if quick:
             variants = variants[:1]
         return [Task(f"z={z:g},scheme={s},{'-'.join(f'{a}={b}' for a, b in v.items())}",
