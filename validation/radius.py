@@ -143,13 +143,14 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
 def tasks(quick: bool = False, n_values: list[int] | None = None, speed: float = 20.0,
           gain: float = 1.0, seed: int = 0, horizon: float | None = None) -> list[Task]:
     """The grid: n in {2, 3, 5, 10, 20, 50} in 2D and 3D at (V, k) = (20, 1), then sweeps of
-    (V, k), of the weight, and of a load-factor limit at n = 5 (3D)."""
+    (V, k), of the weight, and of a load-factor limit at n = 3 (3D; and n = 2 in 2D)."""
     horizon = horizon or (400.0 if quick else 900.0)
     ns = n_values or ([2, 3, 5] if quick else [2, 3, 5, 10, 20, 50])
     cases = [(m, speed, gain, 1.0, None, d) for d in (2, 3) for m in ns]
     if not quick and n_values is None:
-        cases += [(5, 20.0, 2.0, 1.0, None, 3), (5, 30.0, 1.0, 1.0, None, 3),
-                  (5, 20.0, 1.0, 0.5, None, 3), (5, 20.0, 1.0, 1.0, 1.0, 3)]
+        cases += [(3, 20.0, 2.0, 1.0, None, 3), (3, 30.0, 1.0, 1.0, None, 3),
+                  (3, 20.0, 0.5, 1.0, None, 3), (3, 20.0, 1.0, 0.5, None, 3),
+                  (3, 20.0, 1.0, 1.0, 1.0, 3), (2, 20.0, 1.0, 1.0, 1.0, 2)]
     return [Task(f"n={m},V={v:g},k={g:g},w={w:g},eta={e},dims={d},seed={seed}", run_case,
                  dict(n_uavs=m, V=v, gain=g, weight=w, eta_max=e, dims=d, seed=seed,
                       horizon=horizon)) for m, v, g, w, e, d in cases]
