@@ -214,6 +214,11 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             summary = eigen_fit.observed_orders(rows)
             for r in rows:
                 r.update(summary)
+            if out is not None:
+                from stability.outputs import write_atomic
+
+                write_atomic(out / "eigen_orders.json", lambda p, v=summary: p.write_text(
+                    json.dumps(v, indent=1, allow_nan=False, default=_json_default)))
         if out is not None and rows and not args.no_figures:
             from validation.figures import experiment_figures
 
