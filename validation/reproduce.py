@@ -35,7 +35,8 @@ def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: flo
     """One cell of Table 1: ``seeds`` runs of ``gca-3d`` at Z_D = ``z_offset``.
 
     ``ours`` is the most frequent class over the seeds; a tie goes to the worse outcome
-    (C before CA before GCA). ``boundary`` overrides the cohesion-enhancement boundary ``(horizontal, vertical)``.
+    (C before CA before GCA). ``boundary`` overrides the cohesion-enhancement boundary
+    ``(horizontal, vertical)``.
     """
     base = PRESETS["gca-3d"]
     bh, bv = boundary if boundary is not None else (base.boundary_h, base.boundary_v)
