@@ -171,20 +171,26 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_validate(args: argparse.Namespace) -> int:
+def _check_experiment_args(args: argparse.Namespace):
+    """Validate ``--jobs`` and ``--out`` (a directory, created later) of validate/reproduce."""
     from pathlib import Path
+
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
+    if args.out is None:
+        return None
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out must be a directory, got the file {args.out!r}")
+    return out
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
 
     from validation import census, eigen_fit, nuav, radius
     from validation.runner import run_tasks
 
-    if args.jobs < 1:
-        raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
-    out = None
-    if args.out is not None:
-        out = Path(args.out)
-        if out.exists() and not out.is_dir():
-            raise InputError(f"--out must be a directory, got the file {args.out!r}")
-        out.mkdir(parents=True, exist_ok=True)
+    out = _check_experiment_args(args)
     single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
     if single and args.experiment != "radius":
         raise InputError("--n, --speed, --gain and --seed apply to 'validate radius' only")
@@ -192,6 +198,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         raise InputError(f"--n must be at least 2, got {args.n!r}")
     if args.seed is not None and args.seed < 0:
         raise InputError(f"--seed must be non-negative, got {args.seed!r}")
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
     makers = {
         "eigen": lambda: eigen_fit.tasks(quick=args.quick),
         "radius": lambda: radius.tasks(
@@ -258,22 +266,18 @@ def _side_by_side(name: str, rows: list[dict]) -> str:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from pathlib import Path
 
     from stability.outputs import write_atomic
     from validation import reproduce
     from validation.reproduce_figures import curve_figures, trajectory_figures
     from validation.runner import run_tasks
 
-    if args.jobs < 1:
-        raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
     if args.seeds is not None and args.seeds < 1:
         raise InputError(f"--seeds must be at least 1, got {args.seeds!r}")
-    out = None
-    if args.out is not None:
-        out = Path(args.out)
-        if out.exists() and not out.is_dir():
-            raise InputError(f"--out must be a directory, got the file {args.out!r}")
+    out = _check_experiment_args(args)
+    if out is None and args.what == "figures":
+        raise InputError("reproduce figures needs --out DIR")
+    if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     names = list(reproduce.NAMES) if args.what == "all" else (
         [] if args.what == "figures" else [args.what])
@@ -293,8 +297,6 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         if args.what in ("figures", "all"):
             trajectory_figures(out / "figures", quick=args.quick)
         curve_figures(results, out / "figures")
-    elif args.what == "figures":
-        raise InputError("reproduce figures needs --out DIR")
     if args.json:
         payload = results[names[0]] if len(names) == 1 else {**results, "claims": claims}
         print(json.dumps(payload, indent=1, allow_nan=False, default=_json_default))
