@@ -11,6 +11,7 @@ import json
 import sys
 import textwrap
 from collections.abc import Sequence
+from pathlib import Path
 
 from stability.errors import InputError, require_positive_finite
 
@@ -171,10 +172,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_experiment_args(args: argparse.Namespace):
+def _check_experiment_args(args: argparse.Namespace) -> Path | None:
     """Validate ``--jobs`` and ``--out`` (a directory, created later) of validate/reproduce."""
-    from pathlib import Path
-
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
     if args.out is None:
