@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from stability.frames import inertial_pair, relative_coordinates
@@ -48,7 +46,7 @@ def pair_relative_trajectory(x0: np.ndarray, V: float, k: float, dt: float, hori
                              sample: float) -> tuple[np.ndarray, np.ndarray]:
     """Simulate two inertial UAVs started at relative state ``x0``; return times and the
     relative trajectory ``(T, 6)``."""
-    sc = replace(cohesion_scenario(2, V, k, dt=dt, horizon=horizon))
+    sc = cohesion_scenario(2, V, k, dt=dt, horizon=horizon)
     every = max(1, round(sample / dt))
     t, S = integrate(sc, inertial_pair(np.asarray(x0, float)), every)
     return t, relative_coordinates(S[:, 0], S[:, 1])
