@@ -10,12 +10,28 @@ import numpy as np
 from stability.simulate import SimulationResult
 
 
-def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
-    """Write trajectories (x-y, and x-z in 3D) and D_min / C_max against time to ``path``."""
+def _pyplot():
+    """pyplot on the Agg backend with a fixed SVG hash salt (deterministic files)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    plt.rcParams["svg.hashsalt"] = "swarmstab"
+    return plt
+
+
+def _save(fig, path: Path) -> None:
+    """Save by the suffix of ``path``, without timestamps (same bytes on every build)."""
+    fmt = Path(path).suffix.lstrip(".") or "png"
+    metadata = {"Date": None} if fmt == "svg" else {}
+    fig.savefig(path, format=fmt, dpi=110, metadata=metadata)
+    _pyplot().close(fig)
+
+
+def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
+    """Write trajectories (x-y, and x-z in 3D) and D_min / C_max against time to ``path``."""
+    plt = _pyplot()
 
     sc = result.scenario
     S = result.states[run]
@@ -48,18 +64,8 @@ def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
     ax.set(xlabel="t (s)", ylabel="distance (m)", title="D_min and C_max")
     ax.legend(loc="best", fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    plt.rcParams["svg.hashsalt"] = "swarmstab"
-    return plt
 
 
 def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "poles") -> None:
@@ -74,8 +80,7 @@ def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "pole
     ax.set(xlabel="Re (1/s)", ylabel="Im (1/s)", title=title)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_loci(path: Path, loci: dict[str, list]) -> None:
@@ -93,8 +98,7 @@ def plot_loci(path: Path, loci: dict[str, list]) -> None:
         ax.set(xlabel=name, ylabel="Re(lambda) (1/s)", title=f"locus over {name}")
         ax.axhline(0, color="k", lw=0.6)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_overlay(path: Path, t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray,
@@ -108,8 +112,7 @@ def plot_overlay(path: Path, t: np.ndarray, nonlinear: np.ndarray, linear: np.nd
         ax.set(title=names[i], xlabel="t (s)")
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_convergence(path: Path, rows: list[dict]) -> None:
@@ -123,8 +126,7 @@ def plot_convergence(path: Path, rows: list[dict]) -> None:
             ax.loglog(*zip(*pts, strict=True), "o-")
         ax.set(xlabel=label, ylabel="max relative eigenvalue error")
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_radius(path: Path, rows: list[dict]) -> None:
@@ -140,8 +142,7 @@ def plot_radius(path: Path, rows: list[dict]) -> None:
     ax.set(xscale="log", yscale="log", xlabel="n", ylabel="ratio to 2V^2/(k pi)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_census(path: Path, rows: list[dict]) -> None:
@@ -162,8 +163,7 @@ def plot_census(path: Path, rows: list[dict]) -> None:
     ax.set(xlabel="n", ylabel="fraction of runs", ylim=(0, 1.05))
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str,
@@ -180,5 +180,4 @@ def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xla
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, format=Path(path).suffix.lstrip(".") or "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)

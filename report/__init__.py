@@ -1,0 +1,1 @@
+"""The derivation report, built from the code: derivations, validation and reproduction."""
