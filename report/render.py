@@ -51,7 +51,7 @@ _INLINE = re.compile(r"\$([^$]+)\$")
 def _mathml(latex: str, display: bool) -> str:
     try:
         out = latex2mathml.converter.convert(latex, display="block" if display else "inline")
-    except Exception:  # noqa: BLE001 - an unsupported construct falls back to its source
+    except Exception:
         return f"<code>{html.escape(latex)}</code>"
     return out
 

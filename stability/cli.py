@@ -153,6 +153,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _json_default(value: object) -> object:
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        value = value.item()
+        return None if value == float("inf") else value
     if value == float("inf"):
         return None
     raise TypeError(f"not JSON serialisable: {value!r}")
@@ -291,8 +296,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
                 write_atomic(out / f"{name}_side_by_side.md",
                              lambda p, n=name: p.write_text(_side_by_side(n, results[n])))
         if claims:
-            write_atomic(out / "claims.json", lambda p: p.write_text(json.dumps(claims,
-                                                                                indent=1)))
+            write_atomic(out / "claims.json", lambda p: p.write_text(
+                json.dumps(claims, indent=1, default=_json_default)))
         if args.what in ("figures", "all"):
             trajectory_figures(out / "figures", quick=args.quick)
         curve_figures(results, out / "figures")

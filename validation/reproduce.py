@@ -64,8 +64,8 @@ def table2_cell(method: str, sigma: float, seeds: int, horizon: float) -> list[R
     sc = replace(PRESETS["gca-3d" if method == "GCA" else "ica-3d"], sigma=sigma,
                  horizon=horizon)
     result = simulate(sc, seeds=list(range(seeds)))
-    ok = [table2_success(float(result.min_separation_between[b]), result.series["c_max"][b],
-                         sc.rho) for b in range(seeds)]
+    ok = [bool(table2_success(float(result.min_separation_between[b]), result.series["c_max"][b],
+                         sc.rho)) for b in range(seeds)]
     frac = sum(ok) / seeds
     lo, hi = wilson(sum(ok), seeds)
     paper = paper_data.table2()[(method, float(sigma))]
@@ -105,7 +105,7 @@ def sensor_range_cell(method: str, rho: float, seeds: int, horizon: float) -> li
     if method == "GCA":
         ok = [o == "GCA" for o in table1_outcomes(result)]
     else:
-        ok = list(result.collisions_between == 0)
+        ok = [bool(c == 0) for c in result.collisions_between]
     lo, hi = wilson(sum(ok), seeds)
     s = [result.summary(b) for b in range(seeds)]
     return [{"method": method, "rho": rho, "success_fraction": sum(ok) / seeds, "ci_low": lo,
@@ -173,8 +173,8 @@ def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
                                    ("gca-sensor-range", "GCA", 150.0, True)):
         f = success(method, rho)
         if f is not None:
-            out.append({"claim": cid, "source": claims[cid]["source"], "measured": f,
-                        "holds": (f >= 0.5) == want, "criterion": f"success fraction at "
+            out.append({"claim": cid, "source": claims[cid]["source"], "measured": float(f),
+                        "holds": bool((f >= 0.5) == want), "criterion": f"success fraction at "
                         f"rho = {rho:g} {'>=' if want else '<'} 0.5"})
     t2 = results.get("table2", [])
     for cid, method in (("gca-noise", "GCA"), ("ica-noise", "ICA")):

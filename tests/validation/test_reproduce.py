@@ -93,3 +93,16 @@ def test_reproduce_cli_table1_json(tmp_path, capsys):
 def test_reproduce_bad_input(argv, needle, capsys):
     assert main(argv) == 2
     assert needle in capsys.readouterr().err
+
+
+def test_claims_summary_is_plain_json():
+    fake = {
+        "sensor-range": [{"method": "ICA", "rho": 300.0, "success_fraction": np.float64(0.9)},
+                         {"method": "GCA", "rho": 150.0, "success_fraction": np.float64(0.3)}],
+        "table2": [{"method": "GCA", "sigma": s, "ours": "Yes" if s <= 30 else "No"}
+                   for s in (0.0, 10.0, 20.0, 30.0, 40.0)],
+    }
+    claims = {c["claim"]: c for c in json.loads(json.dumps(reproduce.claims_summary(fake)))}
+    assert claims["ica-sensor-range"]["holds"] is False  # 0.9 success at 300 m contradicts it
+    assert claims["gca-sensor-range"]["holds"] is False
+    assert claims["gca-noise"]["holds"] is True and claims["gca-noise"]["measured"] == 30.0
