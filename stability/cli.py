@@ -316,6 +316,24 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from report.build import REPORT_DIR, build, check
+
+    if args.check:
+        diffs = check(quick=args.quick)
+        if diffs:
+            print("report is stale; differing files: " + ", ".join(diffs), file=sys.stderr)
+            return 1
+        print("report is up to date")
+        return 0
+    out = Path(args.out) if args.out else REPORT_DIR
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out must be a directory, got the file {args.out!r}")
+    for path in build(out, quick=args.quick, jobs=args.jobs):
+        print(path)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``swarmstab`` command."""
     parser = _Parser(prog="swarmstab", description=__doc__.splitlines()[0])
@@ -378,6 +396,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_cmd_reproduce)
+
+    p = sub.add_parser("report", help="build the derivation report (Markdown, HTML, figures)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default: report/)")
+    p.add_argument("--check", action="store_true",
+                   help="rebuild in a temporary directory; exit 1 if the committed report differs")
+    p.add_argument("--quick", action="store_true", help="reduced validation sizes")
+    p.add_argument("--jobs", type=int, default=1, help="parallel workers for stale results")
+    p.set_defaults(run=_cmd_report)
 
     p = sub.add_parser("bench", help="simulator agent-steps/s against the Python-loop baseline")
     p.add_argument("--quick", action="store_true", help="fewer steps (about 10 s)")

@@ -29,6 +29,7 @@ def atomic_path(path: Path) -> Iterator[Path]:
     os.close(fd)
     try:
         yield Path(tmp)
+        os.chmod(tmp, 0o644)  # mkstemp's 0600 is too private for output files
         os.replace(tmp, path)
     finally:
         with contextlib.suppress(FileNotFoundError):

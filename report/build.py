@@ -1,0 +1,315 @@
+"""Build the derivation report: ``report/derivation.md``, ``report/derivation.html`` and
+``report/figures/``, from the derivations, the validation experiments and the reproduction.
+
+Every equation is ``sympy.latex`` of a derived object and every number comes from a result
+row (cached with provenance in ``report/results``); nothing in the report is typed by hand.
+The build is deterministic: fixed seeds, a fixed SVG hash salt, no timestamps.
+"""
+
+from __future__ import annotations
+
+import filecmp
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import sympy as sp
+
+from derivations import agent, nuav, paper
+from derivations.equilibrium import (
+    derive_circular_equilibrium,
+    derive_load_limited_equilibrium,
+    derive_weighted_gain,
+)
+from derivations.errata import derive_errata
+from derivations.linearize import derive_linearization, derive_load_limited_linearization
+from derivations.relative import derive_los_rates, derive_relative_model, planar_restriction
+from derivations.symbols import STATE, to_latex
+from report import results as cache
+from report.render import Block, Code, Figure, Heading, Math, Para, Table, to_html, to_markdown
+from stability.outputs import write_atomic
+
+TITLE = "swarmstab: derivation report"
+REPORT_DIR = Path(__file__).resolve().parent
+RESULTS_DIR = REPORT_DIR / "results"
+EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
+               "sensor-range")
+
+
+def _g(x: float, digits: int = 4) -> str:
+    """A number as text, rounded for byte-stable output."""
+    if x is None:
+        return "-"
+    return f"{float(x):.{digits}g}"
+
+
+def _eq(lhs: str, rhs: sp.Basic) -> str:
+    return f"{lhs} = {to_latex(rhs)}"
+
+
+def model_section() -> list[Block]:
+    psi, theta, V, k = sp.symbols("psi theta V k", real=True)
+    eH, eV = sp.symbols("eta_H eta_V", real=True)
+    rates = agent.kinematics(psi, theta, V, eH, eV)
+    names = (r"\dot x", r"\dot y", r"\dot z", r"\dot\psi", r"\dot\theta")
+    dpsi, dth = sp.symbols("Delta_psi Delta_theta", real=True)
+    law = agent.pursuit_accelerations(dpsi, dth, k)
+    w = sp.symbols("w_1:4", positive=True)
+    req = sp.symbols("psi_req1:4", real=True)
+    return [
+        Heading(2, "1. The model as implemented, (1)-(11)"),
+        Para("One UAV's inertial kinematics (1)-(5) (`derivations.agent.kinematics`):"),
+        *[Math(f"{n} = {to_latex(r)}") for n, r in zip(names, rates, strict=True)],
+        Para("Pursuit law (6)-(9), with the heading error wrapped to $(-\\pi, \\pi]$:"),
+        Math(f"\\eta_H = {to_latex(law[0])},\\quad \\eta_V = {to_latex(law[1])}"),
+        Para("Superposition (10)-(11) of rule outputs (three rules shown):"),
+        Math(f"\\Delta\\psi_{{req}} = {to_latex(agent.superposed_error(w, req, psi))}"),
+        Code("swarmstab derive"),
+    ]
+
+
+def relative_section() -> list[Block]:
+    los = derive_los_rates()
+    model = derive_relative_model()
+    out: list[Block] = [
+        Heading(2, "2. Relative equations (32)-(38), derived"),
+        Para("Two inertial UAVs; the LOS from UAV 1 to UAV 2 has range $R$, azimuth $\\psi$ "
+             "and elevation $\\theta$. The geometry, differentiated by the chain rule, with "
+             "(1)-(3) substituted and the positions written through $(R, \\psi, \\theta)$ "
+             "(chart $R > 0$, $|\\theta| < \\pi/2$):"),
+        Math(_eq(r"\dot R", los.R_dot)),
+        Math(_eq(r"\dot\psi", los.psi_dot)),
+        Math(_eq(r"\dot\theta", los.theta_dot)),
+        Para("UAV 1 pursues UAV 2 (required angles $(\\psi, \\theta)$); UAV 2 pursues UAV 1 "
+             "(required angles $(\\psi + \\pi, -\\theta)$, an exact identity). In the states "
+             f"${to_latex(sp.Matrix(STATE).T)}$ of (39) the closed loop is:"),
+        Math(to_latex(model.rhs)),
+        Para("The absolute azimuth $\\psi$ drops out (rotation invariance). The planar case "
+             "is the restriction to $\\theta = \\theta_1 = \\theta_2 = 0$; the out-of-plane "
+             f"rates there are ${to_latex(planar_restriction(model.rhs).invariance_residual.T)}$"
+             ", so the plane is invariant."),
+    ]
+    return out
+
+
+def errata_section() -> list[Block]:
+    rows = []
+    for e in derive_errata():
+        printed = f"${e.printed}$" if "\\" in e.printed or "^" in e.printed else e.printed
+        derived = f"${e.derived}$" if e.derived.count("\\") > 1 else e.derived
+        rows.append((e.equation, e.verdict, printed, derived, e.consequence, e.evidence))
+    counts = {v: sum(1 for e in derive_errata() if e.verdict == v)
+              for v in ("agrees", "typo", "error", "ambiguous")}
+    return [
+        Heading(2, "3. The paper's printed equations against the derivation"),
+        Para("Each item: verdict, what is printed, what is derived, the consequence and the "
+             "evidence (all computed in `derivations/errata.py`). Counts: "
+             + ", ".join(f"{v} {c}" for v, c in counts.items()) + "."),
+        Table(("equation", "verdict", "printed", "derived", "consequence", "evidence"),
+              tuple(rows)),
+        Code("swarmstab errata --json"),
+    ]
+
+
+def linear_section() -> list[Block]:
+    eq = derive_circular_equilibrium().equal()
+    mirror = derive_circular_equilibrium("clockwise").equal()
+    general = derive_circular_equilibrium()
+    lin = derive_linearization()
+    wg = derive_weighted_gain()
+    ll = derive_load_limited_equilibrium()
+    sat = derive_load_limited_linearization()
+    modes = tuple((m.plane, f"${to_latex(m.factor)}$",
+                   ", ".join(f"${to_latex(e)}$" for e in m.eigenvalues),
+                   f"${to_latex(m.damping)}$", f"${to_latex(m.natural_frequency)}$")
+                  for m in lin.modes)
+    return [
+        Heading(2, "4. Equilibrium, linearisation and stability"),
+        Para("Circular equilibrium (residual of all six rates: "
+             f"${to_latex(general.residual.T)}$), for $V_1/k_1 = V_2/k_2$:"),
+        Math(to_latex(sp.Matrix([general.point[s] for s in STATE]).T)),
+        Para(f"Identical UAVs: $R_0 = {to_latex(eq.separation)}$, circle radius "
+             f"${to_latex(eq.circle_radii[0])}$, turn rate ${to_latex(eq.turn_rate)}$. Mirror "
+             f"equilibrium: $\\delta\\psi = ({to_latex(mirror.point[STATE[1]])}, "
+             f"{to_latex(mirror.point[STATE[2]])})$. A rule weight scales the gain: "
+             f"$k_{{eff}} = {to_latex(wg.effective_gain)}$."),
+        Para("Load-factor limit: unchanged while "
+             f"$\\eta_{{H,\\max}} \\ge {to_latex(ll.threshold)}$; below, a family with "
+             f"circle radius ${to_latex(ll.circle_radius)}$ and "
+             f"$R = {to_latex(ll.family[STATE[0]])}$, horizontal characteristic polynomial "
+             f"${to_latex(sat.horizontal_char_poly)}$ (a zero and an undamped pair)."),
+        Para("Jacobian (39) at the equilibrium:"),
+        Math(to_latex(lin.jacobian)),
+        Para("Characteristic polynomial (40), factored:"),
+        Math(to_latex(lin.char_poly_factored)),
+        Table(("plane", "factor", "eigenvalues", "damping", "natural frequency"), modes),
+        Para("Routh first column (divided by the leading coefficient, $b = k/V$): "
+             + ", ".join(f"${to_latex(c)}$" for c in lin.stability_conditions)
+             + ". Every entry is a positive number times a power of $b > 0$: stable for all "
+             "$V, k > 0$."),
+        Code("swarmstab derive\nswarmstab eigen --speed 20 --gain 1 --json"),
+    ]
+
+
+def nuav_section() -> list[Block]:
+    sc = nuav.derive_steady_circle()
+    rows = []
+    for n in (2, 3, 4, 5):
+        c = nuav.check_paper_reduction(n)
+        rows.append((str(n), f"${to_latex(c.leader_speed)}$", f"${to_latex(c.mean_distance)}$",
+                     f"${to_latex(c.centroid_distance)}$", f"${to_latex(c.sum_57_exact)}$",
+                     f"${to_latex(c.sum_57_printed)}$"))
+    return [
+        Heading(2, "5. n UAVs pursuing the centroid of the others"),
+        Para(f"On a circle about the swarm centroid the heading error is "
+             f"${to_latex(sc.heading_error)}$, the turn rate ${to_latex(sc.turn_rate)}$ and "
+             f"the radius ${to_latex(sc.circle_radius)}$ for every $n$; the distance to the "
+             f"centroid of the others is ${to_latex(sc.distance_to_centroid_of_others)}$. The "
+             f"paper's section 4.3 prints ${to_latex(paper.STEADY_STATE_43.expr)}$."),
+        Para("The paper's virtual-leader reduction against exact values on the steady polygon:"),
+        Table(("n", "leader speed", "mean distance (44)", "distance to centroid",
+               "exact (57)", "printed (57)"), tuple(rows)),
+    ]
+
+
+def validation_section(res: dict, fig_dir: Path) -> list[Block]:
+    from validation.eigen_fit import observed_orders
+
+    eig, rad, cen, nu = res["eigen"], res["radius"], res["census"], res["nuav"]
+    orders = observed_orders(eig)
+    out: list[Block] = [
+        Heading(2, "6. Validation: derivation against the nonlinear simulator"),
+        Heading(3, "6.1 Eigenvalues fitted from the inertial simulation"),
+        Table(("epsilon", "dt (s)", "max relative eigenvalue error"),
+              tuple((_g(r["epsilon"]), _g(r["dt"]), _g(r["rel_error"], 3)) for r in eig)),
+        Para(f"Observed order in epsilon {_g(orders['order_in_epsilon'], 3)}, in dt "
+             f"{_g(orders['order_in_dt'], 3)}."),
+        Heading(3, "6.2 Steady-circle radius"),
+        Table(("n", "dims", "V", "k", "measured", "derived", "rel. error", "paper (4.3)",
+               "outcome"),
+              tuple((str(r["n"]), str(r["dims"]), _g(r["speed"]), _g(r["gain"]),
+                     _g(r["measured_radius"], 7), _g(r["predicted_radius"], 7),
+                     _g(r["rel_error"], 2), _g(r["paper_value"], 5), r["outcome"])
+                    for r in rad)),
+        Heading(3, "6.3 Outcome census (cohesion alone)"),
+        Table(("n", "outcome", "count", "fraction [95% CI]"),
+              tuple((str(r["n"]), r["outcome"], str(r["count"]),
+                     f"{_g(r['fraction'], 3)} [{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]")
+                    for r in cen)),
+        Heading(3, "6.4 n-UAV spectrum in the rotating frame"),
+        Table(("n", "zero modes", "translation modes", "max Re (other)",
+               "contains the two-UAV spectrum", "extra eigenvalues"),
+              tuple((str(r["n"]), str(r["zero_modes"]), str(r["translation_modes"]),
+                     _g(r["max_real_nonneutral"]), str(r["contains_two_uav_spectrum"]),
+                     "; ".join(f"{_g(a)} ± {_g(b)}i" for a, b in r["extra_eigenvalues"]))
+                    for r in nu)),
+        Code("swarmstab validate all --out DIR --jobs 2"),
+    ]
+    figs = _validation_figures(res, fig_dir)
+    out += [Figure(f"figures/{p.name}", cap) for p, cap in figs]
+    return out
+
+
+def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
+    from stability.linear import eigen_locus
+    from stability.plotting import plot_census, plot_convergence, plot_loci
+
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    made = []
+    p = fig_dir / "eigen_convergence.svg"
+    write_atomic(p, lambda t: plot_convergence(t, res["eigen"]))
+    made.append((p, "Eigenvalue error against epsilon and dt"))
+    loci = {"k": eigen_locus("k", np.linspace(0.2, 3.0, 8)),
+            "V2": eigen_locus("V2", np.linspace(5.0, 60.0, 12)),
+            "eta_max": eigen_locus("eta_max", np.linspace(0.2, 3.0, 8))}
+    p = fig_dir / "eigen_loci.svg"
+    write_atomic(p, lambda t: plot_loci(t, loci))
+    made.append((p, "Eigenvalue loci (V = 20, k = 1)"))
+    p = fig_dir / "census.svg"
+    write_atomic(p, lambda t: plot_census(t, res["census"]))
+    made.append((p, "Outcome census"))
+    return made
+
+
+def reproduction_section(res: dict) -> list[Block]:
+    t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
+    from validation.reproduce import claims_summary
+
+    claims = claims_summary(res)
+    return [
+        Heading(2, "7. Reproduction of section 5, ours against the paper"),
+        Table(("Z_D (m)", "scheme", "ours", "paper", "agree", "C / CA / GCA"),
+              tuple((_g(r["z_offset"]), str(r["scheme"]), r["ours"], r["paper"],
+                     "yes" if r["agree"] else "no",
+                     f"{_g(r['fraction_C'], 2)} / {_g(r['fraction_CA'], 2)} / "
+                     f"{_g(r['fraction_GCA'], 2)}") for r in t1)),
+        Table(("method", "sigma (m)", "success [95% CI]", "ours", "paper"),
+              tuple((r["method"], _g(r["sigma"]), f"{_g(r['success_fraction'], 2)} "
+                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]", r["ours"], r["paper"])
+                    for r in t2)),
+        Table(("w_c", "w_d", "w_h", "flock size (m)"),
+              tuple((_g(r["w_c"]), _g(r["w_d"]), _g(r["w_h"]), _g(r["flock_size"], 4))
+                    for r in f14)),
+        Table(("method", "rho (m)", "success [95% CI]"),
+              tuple((r["method"], _g(r["rho"]), f"{_g(r['success_fraction'], 2)} "
+                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]") for r in sr)),
+        Table(("claim", "holds", "measured", "criterion"),
+              tuple((c["claim"], str(c["holds"]), _g(c["measured"]), c["criterion"])
+                    for c in claims)),
+        Para("These are the report's reduced sizes (3 seeds per cell); the full Monte Carlo "
+             "(20 seeds per cell) is `swarmstab reproduce all --out DIR --jobs 2`."),
+        Code("swarmstab reproduce all --quick --out DIR"),
+    ]
+
+
+def readings_section() -> list[Block]:
+    rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
+    return [
+        Heading(2, "8. Readings chosen for each ambiguity"),
+        Table(("item", "our reading"), rows),
+        Para("Simulator choices where the paper is silent are documented on the fields of "
+             "`stability.scenario.Scenario` (gain, group sizes, spread, collision radius, "
+             "limits, cohesion zone, avoidance reference)."),
+    ]
+
+
+def build(out_dir: Path = REPORT_DIR, quick: bool = False, jobs: int = 1) -> list[Path]:
+    """Write the report into ``out_dir`` (its ``figures/`` too); returns the files written.
+
+    Results come from :data:`RESULTS_DIR` when fresh, else they are computed and cached.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fig_dir = out_dir / "figures"
+    results = {name: cache.load_or_compute(name, quick, RESULTS_DIR, jobs)[0]
+               for name in EXPERIMENTS}
+    version = cache.code_version()
+    blocks: list[Block] = [
+        Heading(1, TITLE),
+        Para("Built from the code by `swarmstab report`; every equation is `sympy.latex` of a "
+             "derived object and every number comes from a result row. Code version "
+             f"{version}" + (" (quick build)." if quick else ".")),
+        *model_section(), *relative_section(), *errata_section(), *linear_section(),
+        *nuav_section(), *validation_section(results, fig_dir), *reproduction_section(results),
+        *readings_section(),
+    ]
+    md = out_dir / "derivation.md"
+    write_atomic(md, lambda p: p.write_text(to_markdown(blocks)))
+    page = out_dir / "derivation.html"
+    write_atomic(page, lambda p: p.write_text(to_html(blocks, out_dir, TITLE)))
+    return [md, page, *sorted(fig_dir.glob("*.svg"))]
+
+
+def check(quick: bool = False, committed_dir: Path = REPORT_DIR) -> list[str]:
+    """Rebuild into a temporary directory; return the committed files that differ."""
+    with tempfile.TemporaryDirectory() as tmp:
+        written = build(Path(tmp), quick=quick)
+        diffs = []
+        for path in written:
+            rel = path.relative_to(tmp)
+            committed = committed_dir / rel
+            if not committed.exists() or not filecmp.cmp(path, committed, shallow=False):
+                diffs.append(str(rel))
+        return diffs
+
+
+__all__ = ["build", "check"]

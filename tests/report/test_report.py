@@ -1,0 +1,72 @@
+"""The derivation report: builds in a temporary directory, covers every errata label,
+renders MathML, and ``--check`` notices a changed file."""
+
+from __future__ import annotations
+
+import html.parser
+import re
+import shutil
+
+import pytest
+
+from derivations.errata import derive_errata
+from report import build as report_build
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    return out, report_build.build(out, quick=True)
+
+
+def test_report_builds_with_every_part(built):
+    out, files = built
+    names = {p.name for p in files}
+    assert {"derivation.md", "derivation.html"} <= names
+    assert any(p.suffix == ".svg" for p in files)
+    md = (out / "derivation.md").read_text()
+    for heading in ("The model", "Relative equations", "printed equations", "Equilibrium",
+                    "n UAVs", "Validation", "Reproduction", "Readings"):
+        assert heading in md
+    assert "$$" in md
+
+
+def test_every_errata_label_appears(built):
+    out, _ = built
+    md = (out / "derivation.md").read_text()
+    for e in derive_errata():
+        assert f"| {e.equation} |" in md
+
+
+class _Collector(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.tags: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append(tag)
+
+
+def test_html_parses_and_has_mathml_and_figures(built):
+    out, _ = built
+    page = (out / "derivation.html").read_text()
+    parser = _Collector()
+    parser.feed(page)
+    assert parser.tags.count("math") > 50 and "svg" in parser.tags and "table" in parser.tags
+    assert not re.search(r"""(src|href)=["']https?://""", page)  # nothing to fetch
+
+
+def test_build_is_deterministic(built, tmp_path):
+    _, files = built
+    again = report_build.build(tmp_path, quick=True)
+    for a, b in zip(sorted(files), sorted(again), strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_check_detects_a_changed_file(built, tmp_path):
+    out, _ = built
+    committed = tmp_path / "committed"
+    shutil.copytree(out, committed)
+    assert report_build.check(quick=True, committed_dir=committed) == []
+    (committed / "derivation.md").write_text("edited\n")
+    assert report_build.check(quick=True, committed_dir=committed) == ["derivation.md"]
