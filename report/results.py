@@ -18,13 +18,18 @@ from validation.runner import Row, Task, run_tasks
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ("derivations", "stability", "validation")
+#: Modules that cannot change a number (interface, drawing, benchmarking).
+NOT_NUMERIC = {"cli.py", "plotting.py", "progress.py", "bench.py", "baseline.py", "figures.py",
+               "reproduce_figures.py", "summary.py"}
 
 
 def code_version() -> str:
-    """SHA-256 over the project's Python sources and validation data (sorted, content only)."""
+    """SHA-256 over the sources the numbers depend on and the validation data."""
     h = hashlib.sha256()
     for package in SOURCES:
         for path in sorted((ROOT / package).rglob("*")):
+            if path.name in NOT_NUMERIC:
+                continue
             if path.suffix in (".py", ".csv") and "__pycache__" not in path.parts:
                 h.update(str(path.relative_to(ROOT)).encode())
                 h.update(path.read_bytes())
