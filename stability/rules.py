@@ -55,7 +55,7 @@ def offset_sums(p: Perception, mask: np.ndarray | None = None
     """Sum of the offsets (shape ``(3, M)``) of each UAV's pairs (all, or those selected by
     ``mask``), and their count."""
     idx = p.I if mask is None else p.I[mask]
-    D = p.D if mask is None else p.D[:, mask]
+    D = p.D if mask is None else np.compress(mask, p.D, axis=1)
     count = np.bincount(idx, minlength=p.size).astype(float)
     return np.vstack([segment_sum(idx, D[c], p.size) for c in range(3)]), count
 
@@ -151,7 +151,7 @@ def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: n
     n_idx = np.where(nearest >= 0, nearest, 0)
     active = (nearest >= 0) & (p.dist[n_idx] > COINCIDENT)
     r_idx = np.where(random >= 0, random, n_idx)
-    dn, dr = p.D[:, n_idx], p.D[:, r_idx]
+    dn, dr = np.take(p.D, n_idx, axis=1), np.take(p.D, r_idx, axis=1)
     hn, hr = np.hypot(dn[0], dn[1]), np.hypot(dr[0], dr[1])
     # circular mean of the two azimuths = direction of the sum of their unit vectors
     sx = np.divide(dn[0], hn, out=np.ones_like(hn), where=hn > 0)

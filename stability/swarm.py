@@ -196,10 +196,11 @@ class SwarmModel:
     def _perceive(self, P: np.ndarray, seen: np.ndarray, pairs: PairList) -> Perception:
         """Perceived offsets of ``pairs`` kept within rho (every rule and (26)-(31) use only
         UAVs sensed within rho)."""
-        D = seen[:, pairs.J] - P[:, pairs.I]
-        dist = np.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
-        keep = dist <= self.sc.rho
-        return Perception(pairs.I[keep], pairs.J[keep], D[:, keep], dist[keep], self.M)
+        D = np.take(seen, pairs.J, axis=1) - np.take(P, pairs.I, axis=1)
+        dist = np.sqrt(np.einsum("ij,ij->j", D, D))
+        keep = np.nonzero(dist <= self.sc.rho)[0]
+        return Perception(pairs.I[keep], pairs.J[keep], np.take(D, keep, axis=1), dist[keep],
+                          self.M)
 
     def commands(self, X: np.ndarray, ctx: StepContext) -> tuple[np.ndarray, np.ndarray]:
         """Horizontal and vertical accelerations ``(eta_H, eta_V)`` of every UAV."""
