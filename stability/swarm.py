@@ -197,7 +197,7 @@ class SwarmModel:
         """Perceived offsets of ``pairs`` kept within rho (every rule and (26)-(31) use only
         UAVs sensed within rho)."""
         D = np.take(seen, pairs.J, axis=1) - np.take(P, pairs.I, axis=1)
-        dist = np.sqrt(np.einsum("ij,ij->j", D, D))
+        dist = np.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
         keep = np.nonzero(dist <= self.sc.rho)[0]
         return Perception(pairs.I[keep], pairs.J[keep], np.take(D, keep, axis=1), dist[keep],
                           self.M)
