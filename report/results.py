@@ -37,16 +37,32 @@ def code_version() -> str:
 
 
 def experiment_tasks(name: str, quick: bool) -> list[Task]:
-    """The tasks of a report experiment at the report's sizes."""
+    """The tasks of a report experiment at the report's sizes.
+
+    The full report uses the quick validation/reproduction sizes (the full Monte Carlo stays
+    with ``swarmstab validate`` / ``swarmstab reproduce``) and the full eigenvalue and n-UAV
+    experiments; ``--quick`` keeps a subset of each, sized to build in under a minute here.
+    """
     if name == "eigen":
-        return eigen_fit.tasks(quick=quick)
+        tasks = eigen_fit.tasks(quick=quick)
+        return [t for t in tasks if t.kwargs["epsilon"] != 3e-2] if quick else tasks
     if name == "radius":
-        return radius.tasks(quick=True)
+        tasks = radius.tasks(quick=True)
+        return [t for t in tasks if t.kwargs["dims"] == 2 and t.kwargs["n_uavs"] <= 3] \
+            if quick else tasks
     if name == "census":
-        return census.tasks(quick=True)
+        return [Task(t.key + ",report-quick", t.fn, {**t.kwargs, "seeds": 6, "horizon": 300.0})
+                for t in census.tasks(quick=True) if t.kwargs["n_uavs"] == 3] if quick \
+            else census.tasks(quick=True)
     if name == "nuav":
         return nuav.tasks(quick=quick)
-    return reproduce.tasks(name, quick=True, seeds=None if not quick else 2)
+    tasks = reproduce.tasks(name, quick=True, seeds=2 if quick else None)
+    if not quick:
+        return tasks
+    keep = {"table1": lambda k: k.get("z_offset") == 25.0,
+            "table2": lambda k: k.get("sigma") == 0.0,
+            "sensor-range": lambda k: k.get("rho") == 600.0}.get(name, lambda k: True)
+    return [t for t in tasks if keep(t.kwargs)]
 
 
 def load_or_compute(name: str, quick: bool, cache: Path, jobs: int = 1) -> tuple[list[Row],
