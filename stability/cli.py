@@ -316,6 +316,49 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_values(text: str) -> list[float]:
+    """``a,b,c`` or ``lo:hi:count`` (evenly spaced, count >= 2)."""
+    import numpy as np
+
+    try:
+        if ":" in text:
+            lo, hi, count = text.split(":")
+            if int(count) < 2:
+                raise ValueError
+            return [float(v) for v in np.linspace(float(lo), float(hi), int(count))]
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise InputError(f"--values must be 'a,b,c' or 'lo:hi:count', got {text!r}") from None
+
+
+def _cmd_locus(args: argparse.Namespace) -> int:
+    from stability.linear import eigen_locus
+
+    plot_path = None
+    if args.plot:
+        from stability.outputs import check_writable
+
+        plot_path = check_writable(args.plot, "--plot")
+    rows = eigen_locus(args.parameter, _parse_values(args.values), V=args.speed, k=args.gain,
+                       w_c=args.weight, eta_max=args.eta_max)
+    if plot_path is not None:
+        from stability.outputs import write_atomic
+        from stability.plotting import plot_loci
+
+        write_atomic(plot_path, lambda tmp: plot_loci(tmp, {args.parameter: rows}))
+    if args.json:
+        print(json.dumps([r.as_dict() for r in rows], indent=1, allow_nan=False))
+        return 0
+    for r in rows:
+        if not r.exists:
+            print(f"{args.parameter} = {r.value:g}: {r.reason}")
+            continue
+        ev = ", ".join(f"{a:.4g}{b:+.4g}j" for a, b in r.eigenvalues)
+        print(f"{args.parameter} = {r.value:g}: R0 = {r.R0:.6g} m, max Re = {r.max_real:.4g};"
+              f" {ev}")
+    return 0
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from report.build import REPORT_DIR, build, check
 
@@ -409,6 +452,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="fewer steps (about 10 s)")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
     p.set_defaults(run=_cmd_bench)
+
+    p = sub.add_parser("locus", help="two-UAV eigenvalues along a parameter (V, k, w_c, V2, "
+                       "eta_max)")
+    p.add_argument("parameter", choices=["V", "k", "w_c", "V2", "eta_max"])
+    p.add_argument("--values", required=True, help="'a,b,c' or 'lo:hi:count'")
+    p.add_argument("--speed", type=_positive("speed"), default=20.0, help="V (default 20)")
+    p.add_argument("--gain", type=_positive("gain"), default=1.0, help="k (default 1)")
+    p.add_argument("--weight", type=_positive("weight"), default=1.0, help="w_c (default 1)")
+    p.add_argument("--eta-max", type=_positive("eta_max"), default=None,
+                   help="horizontal load-factor limit")
+    p.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    p.add_argument("--plot", metavar="FILE", help="write the locus figure")
+    p.set_defaults(run=_cmd_locus)
 
     p = sub.add_parser("errata", help="the paper's printed equations against the derivation")
     p.add_argument("--json", action="store_true", help="print a JSON list")

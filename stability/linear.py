@@ -142,7 +142,8 @@ def eigen_locus(parameter: str, values: np.ndarray, V: float = 20.0, k: float = 
     rows = []
     for value in np.asarray(values, float):
         if not np.isfinite(value) or value <= 0:
-            raise InputError(f"{parameter} values must be positive and finite, got {value!r}")
+            raise InputError(f"{parameter} values must be positive and finite, got "
+                             f"{float(value)!r}")
         p = {"V": V, "k": k, "w_c": w_c, "eta_max": eta_max}
         if parameter != "V2":
             p[parameter] = value

@@ -64,3 +64,17 @@ def test_loci():
         eigen_locus("mass", [1.0])
     with pytest.raises(InputError, match="positive and finite"):
         eigen_locus("k", [-1.0])
+
+
+def test_locus_cli(tmp_path, capsys):
+    import json
+
+    from stability.cli import main
+
+    assert main(["locus", "V2", "--values", "10,20", "--json", "--plot",
+                 str(tmp_path / "l.svg")]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["value"] for r in rows] == [10.0, 20.0] and (tmp_path / "l.svg").exists()
+    assert main(["locus", "k", "--values", "1,-2"]) == 2
+    assert "got -2.0" in capsys.readouterr().err
+    assert main(["locus", "k", "--values", "1:2:1"]) == 2
