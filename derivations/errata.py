@@ -108,7 +108,8 @@ def _relative_item(label: str) -> ErratumResult:
             evidence="printed minus derived expands to exactly 0 (term by term in the relative "
             "variables psi_i = psi + delta_psi_i)",
         )
-    raise LookupError(label)  # handled by the item-specific checks
+    raise AssertionError(f"({label}) no longer agrees with the derivation: terms only printed "
+                         f"{only_p}, only derived {only_d}; it needs an item of its own")
 
 
 def _item_34() -> ErratumResult:

@@ -204,20 +204,19 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         raise InputError(f"--seed must be non-negative, got {args.seed!r}")
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
+    if single:  # one case: the named values, in 3D
+        radius_tasks = [t for t in radius.tasks(
+            quick=args.quick, n_values=[args.n or 5], speed=args.speed or 20.0,
+            gain=args.gain or 1.0, seed=args.seed or 0) if t.kwargs["dims"] == 3]
+    else:
+        radius_tasks = radius.tasks(quick=args.quick)
     makers = {
         "eigen": lambda: eigen_fit.tasks(quick=args.quick),
-        "radius": lambda: radius.tasks(
-            quick=args.quick, n_values=[args.n] if args.n is not None else None,
-            speed=args.speed or 20.0, gain=args.gain or 1.0, seed=args.seed or 0)
-        if single else radius.tasks(quick=args.quick),
+        "radius": lambda: radius_tasks,
         "census": lambda: census.tasks(quick=args.quick),
         "nuav": lambda: nuav.tasks(quick=args.quick),
     }
     names = list(makers) if args.experiment == "all" else [args.experiment]
-    if single:  # one case: only the named dimension, 3D
-        makers["radius"] = lambda: [t for t in radius.tasks(
-            quick=args.quick, n_values=[args.n or 5], speed=args.speed or 20.0,
-            gain=args.gain or 1.0, seed=args.seed or 0) if t.kwargs["dims"] == 3]
     results = {}
     for name in names:
         rows = run_tasks(name, makers[name](), out, jobs=args.jobs,

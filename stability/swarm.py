@@ -58,13 +58,20 @@ class Layout:
     course: np.ndarray  # (N, 2) original heading and pitch of the UAV's group (rad)
 
 
+def group_centre(sc: Scenario, g_index: int) -> np.ndarray:
+    """Centre of group ``g_index``: groups after the first are shifted by ``(-Y_D, -Z_D)``;
+    in 2D the altitude is zero."""
+    g = sc.groups[g_index]
+    dy, dz = (-sc.y_offset, -sc.z_offset) if g_index > 0 else (0.0, 0.0)
+    return np.array([g.x, g.y + dy, (g.z + dz) if sc.dims == 3 else 0.0])
+
+
 def layout_of(sc: Scenario) -> Layout:
     """Group membership, homing sources and original courses of ``sc``."""
     group, home, course = [], [], []
     for g_index, g in enumerate(sc.groups):
-        shift = (0.0, -sc.y_offset, -sc.z_offset) if g_index > 0 else (0.0, 0.0, 0.0)
         h, p = np.radians(g.heading_deg), np.radians(g.pitch_deg if sc.dims == 3 else 0.0)
-        centre = np.array([g.x, g.y + shift[1], (g.z + shift[2]) if sc.dims == 3 else 0.0])
+        centre = group_centre(sc, g_index)
         direction = np.array([np.cos(p) * np.cos(h), np.cos(p) * np.sin(h), np.sin(p)])
         for _ in range(g.size):
             group.append(g_index)
@@ -81,9 +88,7 @@ def initial_state(sc: Scenario, rng: np.random.Generator) -> np.ndarray:
     """
     rows = []
     for g_index, g in enumerate(sc.groups):
-        shift_y = -sc.y_offset if g_index > 0 else 0.0
-        shift_z = -sc.z_offset if g_index > 0 else 0.0
-        centre = np.array([g.x, g.y + shift_y, g.z + shift_z if sc.dims == 3 else 0.0])
+        centre = group_centre(sc, g_index)
         placed: list[np.ndarray] = []
         tries = 0
         while len(placed) < g.size:
