@@ -2,5 +2,6 @@
 
 Everything here is derived from the inertial kinematics (1)-(5) and the pursuit law (6)-(11);
 nothing numeric is imported. The paper's printed equations live, as printed, in
-:mod:`derivations.paper` and are held against the derivation in :mod:`derivations.errata`.
+:mod:`swarmstab.derivations.paper` and are held against the derivation in
+:mod:`swarmstab.derivations.errata`.
 """

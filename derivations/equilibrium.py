@@ -1,19 +1,23 @@
 """Circular equilibria of two mutually pursuing UAVs (section 4.1) and what moves them.
 
-All results are obtained from :func:`derivations.relative.derive_relative_model`; each
+All results are obtained from :func:`swarmstab.derivations.relative.derive_relative_model`; each
 equilibrium carries its residual, which simplifies to exactly zero.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
-
-from derivations import agent
-from derivations.relative import DerivationStep, close_loop, derive_relative_model, equal_uavs
-from derivations.symbols import (
+from swarmstab.derivations import agent
+from swarmstab.derivations.relative import (
+    DerivationStep,
+    close_loop,
+    derive_relative_model,
+    equal_uavs,
+)
+from swarmstab.derivations.store import persistent
+from swarmstab.derivations.symbols import (
     V1,
     V2,
     R,
@@ -45,7 +49,7 @@ class EquilibriumResult:
     direction
         ``"counter-clockwise"`` (the paper's, ``delta_psi = (-pi/2, pi/2)``) or ``"clockwise"``.
     point
-        State values, keyed by the symbols of :data:`derivations.symbols.STATE`.
+        State values, keyed by the symbols of :data:`swarmstab.derivations.symbols.STATE`.
     gain_condition
         Substitution for ``k_2`` under which the closed form holds (``V_1/k_1 = V_2/k_2``).
     separation
@@ -103,7 +107,7 @@ def vertical_equilibrium_steps() -> tuple[dict[sp.Symbol, sp.Expr], tuple[Deriva
     return {theta1: t1.subs(zero), theta2: t2.subs(zero), **zero}, steps
 
 
-@lru_cache(maxsize=2)
+@persistent
 def derive_circular_equilibrium(direction: str = "counter-clockwise") -> EquilibriumResult:
     """Derive the circular equilibrium in closed form.
 
@@ -169,7 +173,7 @@ def equilibrium_conditions() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 
     Returns the three horizontal rates at ``theta = theta_1 = theta_2 = 0``; their common zeros
     are the circular equilibria. For ``V_1/k_1 != V_2/k_2`` the range condition is
-    transcendental in the turn rate and is solved numerically (``stability.linear``).
+    transcendental in the turn rate and is solved numerically (``swarmstab.stability.linear``).
     """
     level, _ = vertical_equilibrium_steps()
     horizontal = derive_relative_model().rhs.subs(level)
@@ -191,7 +195,7 @@ class WeightedGainResult:
     circle_radius: sp.Expr
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_weighted_gain() -> WeightedGainResult:
     """Cohesion alone with weight ``w_c``: (10) gives ``eta_H = k w_c (psi_C - psi)``.
 
@@ -252,7 +256,7 @@ class LoadLimitedEquilibriumResult:
     residual: sp.Matrix
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_load_limited_equilibrium() -> LoadLimitedEquilibriumResult:
     """Effect of a horizontal load-factor limit on the circular equilibrium.
 

@@ -20,16 +20,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from functools import lru_cache
 
 import sympy as sp
-
-from derivations import avoidance, nuav, paper
-from derivations.equilibrium import derive_circular_equilibrium
-from derivations.linearize import derive_linearization
-from derivations.relative import derive_relative_model
-from derivations.routh import coefficients_of, positive_for, routh_array
-from derivations.symbols import (
+from swarmstab.derivations import avoidance, nuav, paper
+from swarmstab.derivations.equilibrium import derive_circular_equilibrium
+from swarmstab.derivations.linearize import derive_linearization
+from swarmstab.derivations.relative import derive_relative_model
+from swarmstab.derivations.routh import coefficients_of, positive_for, routh_array
+from swarmstab.derivations.store import persistent
+from swarmstab.derivations.symbols import (
     V1,
     V2,
     R,
@@ -636,7 +635,7 @@ _BUILDERS: tuple[Callable[[], ErratumResult | list[ErratumResult]], ...] = (
 )
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_errata() -> tuple[ErratumResult, ...]:
     """All errata items, in the paper's order of appearance within each group."""
     items: list[ErratumResult] = []

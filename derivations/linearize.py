@@ -5,14 +5,16 @@ closed-form eigenvalues, damping and the Routh-Hurwitz stability region.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
-
-from derivations.equilibrium import derive_circular_equilibrium, derive_load_limited_equilibrium
-from derivations.relative import close_loop, derive_relative_model, equal_uavs
-from derivations.routh import RouthResult, coefficients_of, hurwitz_minors, routh_array
-from derivations.symbols import STATE, V1, V, b, eta_H_max, k, k1, lam
+from swarmstab.derivations.equilibrium import (
+    derive_circular_equilibrium,
+    derive_load_limited_equilibrium,
+)
+from swarmstab.derivations.relative import close_loop, derive_relative_model, equal_uavs
+from swarmstab.derivations.routh import RouthResult, coefficients_of, hurwitz_minors, routh_array
+from swarmstab.derivations.store import persistent
+from swarmstab.derivations.symbols import STATE, V1, V, b, eta_H_max, k, k1, lam
 
 
 @dataclass(frozen=True)
@@ -107,7 +109,7 @@ def _plane_of(factor: sp.Expr, horizontal: sp.Expr) -> str:
     return "horizontal" if sp.rem(horizontal, factor, lam) == 0 else "vertical"
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_linearization() -> LinearizationResult:
     """Linearise at the counter-clockwise circular equilibrium and analyse the spectrum."""
     model = derive_relative_model()
@@ -172,7 +174,7 @@ class LoadLimitedLinearizationResult:
     eigenvalues: tuple[sp.Expr, ...]
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_load_limited_linearization() -> LoadLimitedLinearizationResult:
     """Linearise the saturated closed loop along the load-limited equilibrium family."""
     fam = derive_load_limited_equilibrium()

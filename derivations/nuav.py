@@ -13,12 +13,11 @@ Two parts:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
-
-from derivations import agent
-from derivations.symbols import V, eta_H_max, k, n, w_c
+from swarmstab.derivations import agent
+from swarmstab.derivations.store import persistent
+from swarmstab.derivations.symbols import V, eta_H_max, k, n, w_c
 
 
 @dataclass(frozen=True)
@@ -74,7 +73,7 @@ def centroid_of_others(points: list[sp.Matrix], i: int) -> sp.Matrix:
     return sum(others, sp.zeros(3, 1)) / len(others)
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_steady_circle(polygon_sizes: tuple[int, ...] = (2, 3, 4, 5, 6)) -> SteadyCircleResult:
     """Derive the n-UAV steady circle under cohesion alone (section 4.3)."""
     S = sp.Matrix(sp.symbols("S_x S_y S_z", real=True))  # sum of all positions

@@ -1,6 +1,6 @@
 """The paper's equations and claims AS PRINTED, as data, with their equation numbers.
 
-Nothing here is corrected: typos are kept (they are what :mod:`derivations.errata` finds).
+Nothing here is corrected: typos are kept (they are what :mod:`swarmstab.derivations.errata` finds).
 Each printed equation is given twice: the text as it appears in the paper (LaTeX) and, where it
 is an expression, the same expression in this project's symbols. In the paper's relative
 equations ``psi`` and ``theta`` are the LOS azimuth and elevation and a single gain ``k``
@@ -12,8 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import sympy as sp
-
-from derivations.symbols import V1, V2, R, V, k, n, psi, psi1, psi2, theta, theta1, theta2
+from swarmstab.derivations.symbols import V1, V2, R, V, k, n, psi, psi1, psi2, theta, theta1, theta2
 
 
 @dataclass(frozen=True)

@@ -17,12 +17,11 @@ counter-clockwise one at ``(-pi/2, pi/2)`` and the mirror one at ``(pi/2, 3 pi/2
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import sympy as sp
-
-from derivations import agent
-from derivations.symbols import (
+from swarmstab.derivations import agent
+from swarmstab.derivations.store import persistent
+from swarmstab.derivations.symbols import (
     PARAMS,
     STATE,
     V1,
@@ -124,7 +123,7 @@ def los_offset(R_: sp.Expr, psi_: sp.Expr, theta_: sp.Expr) -> list[sp.Expr]:
     ]
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_los_rates() -> LOSRatesResult:
     """Differentiate the LOS geometry of two inertial UAVs.
 
@@ -237,7 +236,7 @@ def close_loop(
     )
 
 
-@lru_cache(maxsize=1)
+@persistent
 def derive_relative_model() -> RelativeModelResult:
     """The closed-loop two-UAV relative model with the linear pursuit law (:func:`close_loop`)."""
     return close_loop()

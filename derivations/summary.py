@@ -5,16 +5,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
-
-from derivations.equilibrium import (
+from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
     derive_weighted_gain,
 )
-from derivations.linearize import derive_linearization, derive_load_limited_linearization
-from derivations.nuav import derive_steady_circle
-from derivations.relative import derive_relative_model, planar_restriction
-from derivations.symbols import STATE
+from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
+from swarmstab.derivations.nuav import derive_steady_circle
+from swarmstab.derivations.relative import derive_relative_model, planar_restriction
+from swarmstab.derivations.symbols import STATE
 
 
 @dataclass(frozen=True)

@@ -14,20 +14,33 @@ from pathlib import Path
 
 import numpy as np
 import sympy as sp
-
-from derivations import agent, nuav, paper
-from derivations.equilibrium import (
+from swarmstab.derivations import agent, nuav, paper
+from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
     derive_weighted_gain,
 )
-from derivations.errata import derive_errata
-from derivations.linearize import derive_linearization, derive_load_limited_linearization
-from derivations.relative import derive_los_rates, derive_relative_model, planar_restriction
-from derivations.symbols import STATE, to_latex
-from report import results as cache
-from report.render import Block, Code, Figure, Heading, Math, Para, Table, to_html, to_markdown
-from stability.outputs import write_atomic
+from swarmstab.derivations.errata import derive_errata
+from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
+from swarmstab.derivations.relative import (
+    derive_los_rates,
+    derive_relative_model,
+    planar_restriction,
+)
+from swarmstab.derivations.symbols import STATE, to_latex
+from swarmstab.report import cache
+from swarmstab.report.render import (
+    Block,
+    Code,
+    Figure,
+    Heading,
+    Math,
+    Para,
+    Table,
+    to_html,
+    to_markdown,
+)
+from swarmstab.stability.outputs import write_atomic
 
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
@@ -58,7 +71,7 @@ def model_section() -> list[Block]:
     req = sp.symbols("psi_req1:4", real=True)
     return [
         Heading(2, "1. The model as implemented, (1)-(11)"),
-        Para("One UAV's inertial kinematics (1)-(5) (`derivations.agent.kinematics`):"),
+        Para("One UAV's inertial kinematics (1)-(5) (`swarmstab.derivations.agent.kinematics`):"),
         *[Math(f"{n} = {to_latex(r)}") for n, r in zip(names, rates, strict=True)],
         Para("Pursuit law (6)-(9), with the heading error wrapped to $(-\\pi, \\pi]$:"),
         Math(f"\\eta_H = {to_latex(law[0])},\\quad \\eta_V = {to_latex(law[1])}"),
@@ -173,7 +186,7 @@ def nuav_section() -> list[Block]:
 
 
 def validation_section(res: dict, fig_dir: Path) -> list[Block]:
-    from validation.eigen_fit import observed_orders
+    from swarmstab.validation.eigen_fit import observed_orders
 
     eig, rad, cen, nu = res["eigen"], res["radius"], res["census"], res["nuav"]
     orders = observed_orders(eig)
@@ -211,8 +224,8 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
 
 def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
-    from stability.linear import eigen_locus
-    from stability.plotting import plot_census, plot_convergence, plot_loci
+    from swarmstab.stability.linear import eigen_locus
+    from swarmstab.stability.plotting import plot_census, plot_convergence, plot_loci
 
     fig_dir.mkdir(parents=True, exist_ok=True)
     made = []
@@ -233,7 +246,7 @@ def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
 
 def reproduction_section(res: dict) -> list[Block]:
     t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
-    from validation.reproduce import claims_summary
+    from swarmstab.validation.reproduce import claims_summary
 
     claims = claims_summary(res)
     return [
@@ -268,8 +281,8 @@ def readings_section() -> list[Block]:
         Heading(2, "8. Readings chosen for each ambiguity"),
         Table(("item", "our reading"), rows),
         Para("Simulator choices where the paper is silent are documented on the fields of "
-             "`stability.scenario.Scenario` (gain, group sizes, spread, collision radius, "
-             "limits, cohesion zone, avoidance reference)."),
+             "`swarmstab.stability.scenario.Scenario` (gain, group sizes, spread, collision "
+             "radius, limits, cohesion zone, avoidance reference)."),
     ]
 
 

@@ -1,1 +1,1 @@
-"""Numeric side of swarmstab: the SymPy-to-NumPy bridge, evaluations and the CLI."""
+"""Numeric side of swarmstab: the SymPy-to-NumPy bridge, the swarm simulator, linear analysis."""

@@ -1,8 +1,8 @@
 """Group-wise (GCA, section 3.1) and individual (ICA, section 3.2) collision avoidance.
 
 The turn direction f_1 of (28) comes from the sector table of
-:data:`derivations.avoidance.TURN_SECTORS` (the prose reading of the garbled printed table),
-turned into a vectorised lookup here; f_2 is (30). The three GCA schemes differ in the
+:data:`swarmstab.derivations.avoidance.TURN_SECTORS` (the prose reading of the garbled printed
+table), turned into a vectorised lookup here; f_2 is (30). The three GCA schemes differ in the
 reference point of the turn decision (own position, or the group centroid for the
 conflict-free scheme) and in the cohesion-enhancement boundary.
 """
@@ -13,9 +13,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-
-from derivations.avoidance import TURN_SECTORS
-from stability.angles import wrap
+from swarmstab.derivations.avoidance import TURN_SECTORS
+from swarmstab.stability.angles import wrap
 
 
 @lru_cache(maxsize=1)

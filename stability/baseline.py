@@ -10,10 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from stability.avoidance import sector_table
-from stability.rules import COINCIDENT, hashed_scores
-from stability.swarm import StepContext, SwarmModel
+from swarmstab.stability.avoidance import sector_table
+from swarmstab.stability.rules import COINCIDENT, hashed_scores
+from swarmstab.stability.swarm import StepContext, SwarmModel
 
 TWO_PI = 2 * math.pi
 

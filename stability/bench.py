@@ -2,8 +2,8 @@
 
 Cases: one swarm of N = 10, 100, 1000, 10000 UAVs, and a batch of 1000 runs of N = 20. The
 default mode is measured (RK4, rules at every stage). The baseline is
-:func:`stability.baseline.baseline_step`, timed on the same states in the same process; for
-large cases it is timed on a subset of runs (batch) or extrapolated from a subset of UAVs
+:func:`swarmstab.stability.baseline.baseline_step`, timed on the same states in the same process;
+for large cases it is timed on a subset of runs (batch) or extrapolated from a subset of UAVs
 (its cost per UAV is linear in N), which the ``baseline_note`` of each row states.
 
 Every figure is the best of three timings, for ours and for the baseline alike.
@@ -19,11 +19,10 @@ import time
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
-
-from stability.baseline import baseline_commands, baseline_step
-from stability.scenario import Group, Scenario, Weights
-from stability.streams import RunStreams
-from stability.swarm import StepContext, SwarmModel, initial_state
+from swarmstab.stability.baseline import baseline_commands, baseline_step
+from swarmstab.stability.scenario import Group, Scenario, Weights
+from swarmstab.stability.streams import RunStreams
+from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
 
 NEIGHBOURS = 12.0
 

@@ -11,12 +11,14 @@ from functools import lru_cache
 
 import numpy as np
 import sympy as sp
-
-from derivations import agent
-from derivations.equilibrium import derive_circular_equilibrium, derive_load_limited_equilibrium
-from derivations.linearize import derive_linearization, derive_load_limited_linearization
-from derivations.relative import close_loop, derive_relative_model, equal_uavs
-from derivations.symbols import PARAMS, STATE, V, dphi, eta_H_max, k
+from swarmstab.derivations import agent
+from swarmstab.derivations.equilibrium import (
+    derive_circular_equilibrium,
+    derive_load_limited_equilibrium,
+)
+from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
+from swarmstab.derivations.relative import close_loop, derive_relative_model, equal_uavs
+from swarmstab.derivations.symbols import PARAMS, STATE, V, dphi, eta_H_max, k
 
 ArrayFn = Callable[..., np.ndarray]
 

@@ -1,7 +1,7 @@
 """Equilibrium and eigenvalue/damping table at a numeric operating point.
 
 The values come from the closed-form symbolic results (evaluated through
-:mod:`stability.compiled`) and are cross-checked against ``numpy.linalg.eig`` of the
+:mod:`swarmstab.stability.compiled`) and are cross-checked against ``numpy.linalg.eig`` of the
 lambdified symbolic Jacobian evaluated at the numeric equilibrium.
 """
 
@@ -10,15 +10,14 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-
-from derivations.equilibrium import (
+from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
     derive_weighted_gain,
 )
-from derivations.symbols import V, k, w_c
-from stability import compiled
-from stability.errors import InputError, require_positive_finite
+from swarmstab.derivations.symbols import V, k, w_c
+from swarmstab.stability import compiled
+from swarmstab.stability.errors import InputError, require_positive_finite
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-
-from stability.angles import wrap
+from swarmstab.stability.angles import wrap
 
 
 def relative_coordinates(s1: np.ndarray, s2: np.ndarray) -> np.ndarray:

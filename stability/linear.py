@@ -15,10 +15,9 @@ from dataclasses import asdict, dataclass
 import control
 import numpy as np
 from scipy.optimize import brentq
-
-from derivations.symbols import STATE
-from stability import compiled
-from stability.errors import InputError
+from swarmstab.derivations.symbols import STATE
+from swarmstab.stability import compiled
+from swarmstab.stability.errors import InputError
 
 STATE_NAMES = [str(s) for s in STATE]
 PARAMETERS = ("V", "k", "w_c", "V2", "eta_max")

@@ -13,8 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.spatial import cKDTree
-
-from stability.angles import wrap
+from swarmstab.stability.angles import wrap
 
 DENSE_METRICS_LIMIT = 1500
 

@@ -9,7 +9,7 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from stability.errors import InputError
+from swarmstab.stability.errors import InputError
 
 
 def check_writable(path: str | os.PathLike[str], field: str) -> Path:

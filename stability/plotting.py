@@ -6,8 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
-from stability.simulate import SimulationResult
+from swarmstab.stability.simulate import SimulationResult
 
 
 def _pyplot():

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
-from stability.errors import InputError
+from swarmstab.stability.errors import InputError
 
 AVOIDANCE = ("none", "gca", "ica")
 COHESION_ZONES = ("beyond-d_min", "all")

@@ -6,11 +6,10 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-
-from stability.metrics import CollisionTracker, frame_metrics
-from stability.scenario import Scenario
-from stability.streams import RunStreams
-from stability.swarm import StepContext, SwarmModel, initial_state
+from swarmstab.stability.metrics import CollisionTracker, frame_metrics
+from swarmstab.stability.scenario import Scenario
+from swarmstab.stability.streams import RunStreams
+from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
 
 Progress = Callable[[int, int], None]
 
@@ -30,7 +29,7 @@ class SimulationResult:
     group
         Group index of each UAV, shape ``(N,)``.
     series
-        Frame metrics (see :mod:`stability.metrics`).
+        Frame metrics (see :mod:`swarmstab.stability.metrics`).
     min_separation, min_separation_between, collisions, collisions_within,
     collisions_between, safety
         Per-run values from the per-step pair distances (events: a pair entering the

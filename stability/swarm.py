@@ -16,12 +16,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from stability import compiled
-from stability.angles import wrap
-from stability.avoidance import avoidance_command
-from stability.errors import InputError
-from stability.neighbours import (
+from swarmstab.stability import compiled
+from swarmstab.stability.angles import wrap
+from swarmstab.stability.avoidance import avoidance_command
+from swarmstab.stability.errors import InputError
+from swarmstab.stability.neighbours import (
     PairList,
     SplitPairs,
     all_pairs,
@@ -29,7 +28,7 @@ from stability.neighbours import (
     split_by_group,
     uses_kdtree,
 )
-from stability.rules import (
+from swarmstab.stability.rules import (
     Perception,
     RuleTargets,
     alignment,
@@ -42,7 +41,7 @@ from stability.rules import (
     random_pair,
     toward,
 )
-from stability.scenario import Scenario, Weights
+from swarmstab.stability.scenario import Scenario, Weights
 
 RULES = ("w_c", "w_f", "w_h", "w_d", "w_a")
 

@@ -1,8 +1,8 @@
 """Experiment 3: how often does cohesion alone put every UAV on one circle at one altitude?
 
-For each n, many seeded random initial conditions (the recipe of :mod:`validation.radius`)
+For each n, many seeded random initial conditions (the recipe of :mod:`swarmstab.validation.radius`)
 are simulated as ONE vectorised batch; each run's final window is classified by
-:func:`validation.radius.classify`. Fractions carry 95 % Wilson score intervals.
+:func:`swarmstab.validation.radius.classify`. Fractions carry 95 % Wilson score intervals.
 """
 
 from __future__ import annotations
@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from stability.scenario import Group
-from stability.simulate import simulate
-from validation.pair import cohesion_scenario
-from validation.radius import SPACING, SPREAD, WINDOW, classify
-from validation.runner import Row, Task
+from swarmstab.stability.scenario import Group
+from swarmstab.stability.simulate import simulate
+from swarmstab.validation.pair import cohesion_scenario
+from swarmstab.validation.radius import SPACING, SPREAD, WINDOW, classify
+from swarmstab.validation.runner import Row, Task
 
 OUTCOMES = ("single circle", "merged circle", "several radii", "limit cycle", "unsettled")
 

@@ -13,10 +13,9 @@ part O(epsilon) and an integration part O(dt^4); both orders are measured.
 from __future__ import annotations
 
 import numpy as np
-
-from stability import compiled
-from validation.pair import pair_relative_trajectory
-from validation.runner import Row, Task
+from swarmstab.stability import compiled
+from swarmstab.validation.pair import pair_relative_trajectory
+from swarmstab.validation.runner import Row, Task
 
 SAMPLE = 1.0  # s between fitted samples
 DIRECTION_SEED = 12345  # the perturbation direction (fixed, documented)

@@ -1,4 +1,4 @@
-"""Figures of the validation experiments (drawn by :mod:`stability.plotting`)."""
+"""Figures of the validation experiments (drawn by :mod:`swarmstab.stability.plotting`)."""
 
 from __future__ import annotations
 
@@ -6,11 +6,10 @@ from pathlib import Path
 
 import numpy as np
 from scipy.linalg import expm
-
-from stability import compiled
-from stability.linear import STATE_NAMES, eigen_locus
-from stability.outputs import write_atomic
-from stability.plotting import (
+from swarmstab.stability import compiled
+from swarmstab.stability.linear import STATE_NAMES, eigen_locus
+from swarmstab.stability.outputs import write_atomic
+from swarmstab.stability.plotting import (
     plot_census,
     plot_convergence,
     plot_loci,
@@ -18,8 +17,8 @@ from stability.plotting import (
     plot_pole_map,
     plot_radius,
 )
-from validation import eigen_fit
-from validation.pair import pair_relative_trajectory
+from swarmstab.validation import eigen_fit
+from swarmstab.validation.pair import pair_relative_trajectory
 
 
 def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) -> list[Path]:

@@ -22,13 +22,12 @@ experiment reports whether the two-UAV eigenvalues appear in the n-UAV spectrum.
 from __future__ import annotations
 
 import numpy as np
-
-from derivations import symbols as sym
-from derivations.nuav import derive_steady_circle
-from stability import compiled
-from stability.swarm import StepContext, SwarmModel
-from validation.pair import cohesion_scenario
-from validation.runner import Row, Task
+from swarmstab.derivations import symbols as sym
+from swarmstab.derivations.nuav import derive_steady_circle
+from swarmstab.stability import compiled
+from swarmstab.stability.swarm import StepContext, SwarmModel
+from swarmstab.validation.pair import cohesion_scenario
+from swarmstab.validation.runner import Row, Task
 
 NEUTRAL = 1e-7  # |lambda| (1/s) below which an eigenvalue counts as zero
 

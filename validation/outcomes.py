@@ -18,8 +18,7 @@ be stable").
 from __future__ import annotations
 
 import numpy as np
-
-from stability.simulate import SimulationResult
+from swarmstab.stability.simulate import SimulationResult
 
 STRUCTURE_RADIUS = 300.0  # m: half the fixed sensor range of section 5 (600 m)
 D_SAFE = 20.0  # m: section 5.3

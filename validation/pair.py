@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-
-from stability.frames import inertial_pair, relative_coordinates
-from stability.scenario import Group, Scenario, Weights
-from stability.swarm import StepContext, SwarmModel
+from swarmstab.stability.frames import inertial_pair, relative_coordinates
+from swarmstab.stability.scenario import Group, Scenario, Weights
+from swarmstab.stability.swarm import StepContext, SwarmModel
 
 
 def cohesion_scenario(n: int, V: float, k: float, dims: int = 3, w_c: float = 1.0,

@@ -23,15 +23,14 @@ import math
 from dataclasses import replace
 
 import numpy as np
-
-from derivations import paper
-from derivations import symbols as sym
-from derivations.nuav import derive_steady_circle
-from stability.scenario import Group
-from stability.streams import RunStreams
-from stability.swarm import initial_state
-from validation.pair import cohesion_scenario, integrate
-from validation.runner import Row, Task
+from swarmstab.derivations import paper
+from swarmstab.derivations import symbols as sym
+from swarmstab.derivations.nuav import derive_steady_circle
+from swarmstab.stability.scenario import Group
+from swarmstab.stability.streams import RunStreams
+from swarmstab.stability.swarm import initial_state
+from swarmstab.validation.pair import cohesion_scenario, integrate
+from swarmstab.validation.runner import Row, Task
 
 WINDOW = 0.2
 MAX_EXTENSION = 4  # an unsettled run is continued, a horizon at a time, up to 4 horizons

@@ -1,7 +1,7 @@
 """Reproductions of the paper's section 5: Table 1, Table 2, Figure 14 and the sensor-range
 claims, each as a Monte Carlo over seeds (one vectorised batch per cell) next to the paper.
 
-Parameters the paper leaves unstated are those of the presets (:mod:`stability.scenario`):
+Parameters the paper leaves unstated are those of the presets (:mod:`swarmstab.stability.scenario`):
 gain k = 2, groups of 6, initial spread 150 m, collision radius 10 m, the cohesion-enhancement
 boundary 200 m / 100 m; the structure radius of the C/CA/GCA criterion is 300 m. The
 ``sensitivity`` task reruns Table 1 cells over k, group size, structure radius and the
@@ -13,13 +13,12 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-
-from stability.scenario import PRESETS, Scenario, Weights
-from stability.simulate import simulate
-from validation import paper_data
-from validation.census import wilson
-from validation.outcomes import STRUCTURE_RADIUS, table1_outcomes, table2_success
-from validation.runner import Row, Task
+from swarmstab.stability.scenario import PRESETS, Scenario, Weights
+from swarmstab.stability.simulate import simulate
+from swarmstab.validation import paper_data
+from swarmstab.validation.census import wilson
+from swarmstab.validation.outcomes import STRUCTURE_RADIUS, table1_outcomes, table2_success
+from swarmstab.validation.runner import Row, Task
 
 SCHEMES = {1: "basic", 2: "cohesion-enhancement", 3: "conflict-free"}
 CLASSES = ("C", "CA", "GCA")

@@ -12,11 +12,10 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-
-from stability.outputs import write_atomic
-from stability.plotting import plot_lines, plot_simulation
-from stability.scenario import PRESETS, Scenario
-from stability.simulate import simulate
+from swarmstab.stability.outputs import write_atomic
+from swarmstab.stability.plotting import plot_lines, plot_simulation
+from swarmstab.stability.scenario import PRESETS, Scenario
+from swarmstab.stability.simulate import simulate
 
 
 def trajectory_cases() -> dict[str, Scenario]:

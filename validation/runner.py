@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from stability.outputs import write_atomic
-from stability.progress import ProgressBar
+from swarmstab.stability.outputs import write_atomic
+from swarmstab.stability.progress import ProgressBar
 
 Row = dict[str, Any]
 

@@ -7,15 +7,15 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import fsolve
-
-from derivations.equilibrium import (
+from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
     derive_weighted_gain,
     equilibrium_conditions,
 )
-from derivations.symbols import STATE, V1, V2, V, dpsi1, dpsi2, eta_H_max, k, k1, w_c
-from stability import compiled
+from swarmstab.derivations.symbols import STATE, V1, V2, V, dpsi1, dpsi2, eta_H_max, k, k1, w_c
+from swarmstab.stability import compiled
+
 from tests import oracles
 
 

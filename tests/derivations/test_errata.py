@@ -7,10 +7,9 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from derivations import avoidance, paper
-from derivations.errata import VERDICTS, derive_errata, erratum, turn_table_row_effects
-from derivations.symbols import V1, V2, R, V, k
+from swarmstab.derivations import avoidance, paper
+from swarmstab.derivations.errata import VERDICTS, derive_errata, erratum, turn_table_row_effects
+from swarmstab.derivations.symbols import V1, V2, R, V, k
 
 # Verdicts from working each item by hand (see the issue note); the code must reach the same.
 EXPECTED = {

@@ -5,16 +5,28 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-
-from derivations import paper
-from derivations.relative import (
+from swarmstab.derivations import paper
+from swarmstab.derivations.relative import (
     derive_los_rates,
     derive_relative_model,
     planar_restriction,
     reversed_los_residual,
 )
-from derivations.symbols import PARAMS, STATE, V1, V2, R, psi, psi1, psi2, theta, theta1, theta2
-from stability import compiled
+from swarmstab.derivations.symbols import (
+    PARAMS,
+    STATE,
+    V1,
+    V2,
+    R,
+    psi,
+    psi1,
+    psi2,
+    theta,
+    theta1,
+    theta2,
+)
+from swarmstab.stability import compiled
+
 from tests import oracles
 
 LOS_ARGS = (R, psi, theta, psi1, theta1, psi2, theta2, V1, V2)

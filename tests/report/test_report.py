@@ -8,9 +8,8 @@ import re
 import shutil
 
 import pytest
-
-from derivations.errata import derive_errata
-from report import build as report_build
+from swarmstab.derivations.errata import derive_errata
+from swarmstab.report import build as report_build
 
 
 @pytest.fixture(scope="module")

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-
-from stability.scenario import Group, Scenario, Weights
-from stability.swarm import StepContext, SwarmModel
+from swarmstab.stability.scenario import Group, Scenario, Weights
+from swarmstab.stability.swarm import StepContext, SwarmModel
 
 
 def one_group(size: int = 3, dims: int = 3, **kw) -> Scenario:

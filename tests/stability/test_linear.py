@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from derivations.linearize import derive_linearization
-from derivations.symbols import V, k
-from stability import compiled
-from stability.errors import InputError
-from stability.linear import (
+from swarmstab.derivations.linearize import derive_linearization
+from swarmstab.derivations.symbols import V, k
+from swarmstab.stability import compiled
+from swarmstab.stability.errors import InputError
+from swarmstab.stability.linear import (
     OperatingPointError,
     eigen_locus,
     linear_model,
@@ -17,6 +16,7 @@ from stability.linear import (
     relative_system,
     unequal_speed_equilibrium,
 )
+
 from tests.spectra import assert_same_spectrum
 
 
@@ -69,7 +69,7 @@ def test_loci():
 def test_locus_cli(tmp_path, capsys):
     import json
 
-    from stability.cli import main
+    from swarmstab.cli import main
 
     assert main(["locus", "V2", "--values", "10,20", "--json", "--plot",
                  str(tmp_path / "l.svg")]) == 0

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-
-from stability.metrics import CollisionTracker, frame_metrics
+from swarmstab.stability.metrics import CollisionTracker, frame_metrics
 
 
 def test_frame_metrics_of_a_known_configuration():

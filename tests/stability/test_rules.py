@@ -7,11 +7,11 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from swarmstab.derivations import avoidance as sym_avoidance
+from swarmstab.stability.angles import wrap
+from swarmstab.stability.avoidance import turn_direction
+from swarmstab.stability.scenario import Weights
 
-from derivations import avoidance as sym_avoidance
-from stability.angles import wrap
-from stability.avoidance import turn_direction
-from stability.scenario import Weights
 from tests.stability.helpers import commands, one_group
 
 K = 2.0

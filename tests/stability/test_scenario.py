@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import pytest
-
-from stability.errors import InputError
-from stability.scenario import PRESETS, Group, Scenario, apply_overrides, load_scenario
+from swarmstab.stability.errors import InputError
+from swarmstab.stability.scenario import PRESETS, Group, Scenario, apply_overrides, load_scenario
 
 
 def test_toml_round_trip(tmp_path):

@@ -7,10 +7,9 @@ import json
 
 import numpy as np
 import pytest
-
-from stability.cli import main
-from validation import census, eigen_fit, nuav, radius
-from validation.runner import Task, run_tasks
+from swarmstab.cli import main
+from swarmstab.validation import census, eigen_fit, nuav, radius
+from swarmstab.validation.runner import Task, run_tasks
 
 
 def test_eigenvalues_from_the_simulation_converge_in_epsilon():

@@ -6,10 +6,9 @@ import json
 
 import numpy as np
 import pytest
-
-from stability.cli import main
-from validation import paper_data, reproduce
-from validation.outcomes import STRUCTURE_RADIUS, table1_outcome, table2_success
+from swarmstab.cli import main
+from swarmstab.validation import paper_data, reproduce
+from swarmstab.validation.outcomes import STRUCTURE_RADIUS, table1_outcome, table2_success
 
 
 def test_table1_reconstruction_is_complete():

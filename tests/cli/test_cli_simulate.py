@@ -8,12 +8,11 @@ import sys
 
 import numpy as np
 import pytest
-
-from stability.cli import main
+from swarmstab.cli import main
 
 
 def _cli(*argv, timeout=300):
-    return subprocess.run([sys.executable, "-m", "stability.cli", *argv], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "swarmstab.cli", *argv], capture_output=True,
                           text=True, timeout=timeout)
 
 

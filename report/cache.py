@@ -12,9 +12,9 @@ import hashlib
 import json
 from pathlib import Path
 
-from stability.outputs import write_atomic
-from validation import census, eigen_fit, nuav, radius, reproduce
-from validation.runner import Row, Task, run_tasks
+from swarmstab.stability.outputs import write_atomic
+from swarmstab.validation import census, eigen_fit, nuav, radius, reproduce
+from swarmstab.validation.runner import Row, Task, run_tasks
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ("derivations", "stability", "validation")

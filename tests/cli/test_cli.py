@@ -8,9 +8,9 @@ import sys
 
 import numpy as np
 import pytest
+from swarmstab.stability import compiled
+from swarmstab.cli import main
 
-from stability import compiled
-from stability.cli import main
 from tests.spectra import assert_same_spectrum
 
 
@@ -104,7 +104,7 @@ def test_derive(capsys):
     ],
 )
 def test_bad_arguments_exit_2_with_one_line(argv, needle):
-    proc = subprocess.run([sys.executable, "-m", "stability.cli", *argv], capture_output=True,
+    proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", *argv], capture_output=True,
                           text=True, timeout=120)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
@@ -114,6 +114,6 @@ def test_bad_arguments_exit_2_with_one_line(argv, needle):
 
 def test_help_of_each_subcommand():
     for sub in ("derive", "eigen", "errata"):
-        proc = subprocess.run([sys.executable, "-m", "stability.cli", sub, "--help"],
+        proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", sub, "--help"],
                               capture_output=True, text=True, timeout=60)
         assert proc.returncode == 0 and "usage" in proc.stdout

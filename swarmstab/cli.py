@@ -13,7 +13,7 @@ import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
-from stability.errors import InputError, require_positive_finite
+from swarmstab.stability.errors import InputError, require_positive_finite
 
 EXIT_USAGE = 2
 
@@ -39,8 +39,8 @@ def _positive(name: str):
 def _cmd_derive(args: argparse.Namespace) -> int:
     import sympy as sp
 
-    from derivations.summary import derived_objects
-    from derivations.symbols import to_latex
+    from swarmstab.derivations.summary import derived_objects
+    from swarmstab.derivations.symbols import to_latex
 
     section = None
     for obj in derived_objects():
@@ -59,7 +59,7 @@ def _cmd_derive(args: argparse.Namespace) -> int:
 
 
 def _cmd_eigen(args: argparse.Namespace) -> int:
-    from stability.eigen import EigenParams, evaluate_eigen
+    from swarmstab.stability.eigen import EigenParams, evaluate_eigen
 
     result = evaluate_eigen(
         EigenParams(V=args.speed, k=args.gain, w_c=args.weight, eta_H_max=args.eta_max)
@@ -88,7 +88,7 @@ def _cmd_eigen(args: argparse.Namespace) -> int:
 
 
 def _cmd_errata(args: argparse.Namespace) -> int:
-    from derivations.errata import derive_errata
+    from swarmstab.derivations.errata import derive_errata
 
     items = derive_errata()
     if args.json:
@@ -111,10 +111,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from stability.outputs import check_writable, write_atomic
-    from stability.progress import ProgressBar
-    from stability.scenario import apply_overrides, load_scenario
-    from stability.simulate import simulate
+    from swarmstab.stability.outputs import check_writable, write_atomic
+    from swarmstab.stability.progress import ProgressBar
+    from swarmstab.stability.scenario import apply_overrides, load_scenario
+    from swarmstab.stability.simulate import simulate
 
     scenario = apply_overrides(load_scenario(args.scenario), args.set or [])
     plot_path = check_writable(args.plot, "--plot") if args.plot else None
@@ -137,7 +137,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
                 )
         write_atomic(save_path, save)
     if plot_path is not None:
-        from stability.plotting import plot_simulation
+        from swarmstab.stability.plotting import plot_simulation
 
         write_atomic(plot_path, lambda tmp: plot_simulation(result, tmp))
     if args.json:
@@ -164,7 +164,7 @@ def _json_default(value: object) -> object:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from stability.bench import run_bench
+    from swarmstab.stability.bench import run_bench
 
     rows = run_bench(quick=args.quick)
     if args.json:
@@ -191,8 +191,8 @@ def _check_experiment_args(args: argparse.Namespace) -> Path | None:
 
 def _cmd_validate(args: argparse.Namespace) -> int:
 
-    from validation import census, eigen_fit, nuav, radius
-    from validation.runner import run_tasks
+    from swarmstab.validation import census, eigen_fit, nuav, radius
+    from swarmstab.validation.runner import run_tasks
 
     out = _check_experiment_args(args)
     single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
@@ -226,12 +226,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             for r in rows:
                 r.update(summary)
             if out is not None:
-                from stability.outputs import write_atomic
+                from swarmstab.stability.outputs import write_atomic
 
                 write_atomic(out / "eigen_orders.json", lambda p, v=summary: p.write_text(
                     json.dumps(v, indent=1, allow_nan=False, default=_json_default)))
         if out is not None and rows and not args.no_figures:
-            from validation.figures import experiment_figures
+            from swarmstab.validation.figures import experiment_figures
 
             experiment_figures(name, rows, out)
         results[name] = rows
@@ -270,10 +270,10 @@ def _side_by_side(name: str, rows: list[dict]) -> str:
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
 
-    from stability.outputs import write_atomic
-    from validation import reproduce
-    from validation.reproduce_figures import curve_figures, trajectory_figures
-    from validation.runner import run_tasks
+    from swarmstab.stability.outputs import write_atomic
+    from swarmstab.validation import reproduce
+    from swarmstab.validation.reproduce_figures import curve_figures, trajectory_figures
+    from swarmstab.validation.runner import run_tasks
 
     if args.seeds is not None and args.seeds < 1:
         raise InputError(f"--seeds must be at least 1, got {args.seeds!r}")
@@ -331,18 +331,18 @@ def _parse_values(text: str) -> list[float]:
 
 
 def _cmd_locus(args: argparse.Namespace) -> int:
-    from stability.linear import eigen_locus
+    from swarmstab.stability.linear import eigen_locus
 
     plot_path = None
     if args.plot:
-        from stability.outputs import check_writable
+        from swarmstab.stability.outputs import check_writable
 
         plot_path = check_writable(args.plot, "--plot")
     rows = eigen_locus(args.parameter, _parse_values(args.values), V=args.speed, k=args.gain,
                        w_c=args.weight, eta_max=args.eta_max)
     if plot_path is not None:
-        from stability.outputs import write_atomic
-        from stability.plotting import plot_loci
+        from swarmstab.stability.outputs import write_atomic
+        from swarmstab.stability.plotting import plot_loci
 
         write_atomic(plot_path, lambda tmp: plot_loci(tmp, {args.parameter: rows}))
     if args.json:
@@ -359,7 +359,7 @@ def _cmd_locus(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from report.build import REPORT_DIR, build, check
+    from swarmstab.report.build import REPORT_DIR, build, check
 
     if args.check:
         diffs = check(quick=args.quick)
@@ -395,7 +395,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_cmd_eigen)
 
-    from stability.scenario import PRESETS  # cheap: no SymPy
+    from swarmstab.stability.scenario import PRESETS  # cheap: no SymPy
 
     p = sub.add_parser(
         "simulate", help="run the nonlinear swarm simulator on a preset or a TOML scenario",

@@ -1,0 +1,1 @@
+"""Cached experiment results of the report, with provenance (package data)."""
