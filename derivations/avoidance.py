@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from swarmstab.derivations.errors import CheckFailedError
+
 
 @dataclass(frozen=True)
 class TurnSector:
@@ -48,7 +50,7 @@ def sector_of(heading: sp.Expr) -> TurnSector:
     for sector in TURN_SECTORS:
         if bool(sector.lo <= h) and bool(h < sector.hi):
             return sector
-    raise AssertionError(f"heading {heading} in no sector")  # unreachable: sectors tile
+    raise CheckFailedError(f"heading {heading} in no sector")  # unreachable: sectors tile
 
 
 def turn_direction(heading: sp.Expr, dx: sp.Expr, dy: sp.Expr) -> int:

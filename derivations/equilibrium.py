@@ -9,7 +9,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+
 from swarmstab.derivations import agent
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.relative import (
     DerivationStep,
     close_loop,
@@ -141,7 +143,7 @@ def derive_circular_equilibrium(direction: str = "counter-clockwise") -> Equilib
     roots = sp.solveset(range_rate_tau.subs(omega * tau, x), x, sp.Interval.Ropen(-sp.pi, sp.pi))
     chosen = [r for r in roots if sp.sign(r) == sign]
     if len(chosen) != 1:
-        raise AssertionError(f"expected one root of R' = 0 per direction, got {roots}")
+        raise CheckFailedError(f"expected one root of R' = 0 per direction, got {roots}")
     w_eq = sp.simplify(chosen[0] * k1 / V1)  # omega = (omega tau) / tau_1
     d1_eq = sp.simplify(d1.subs(gain_condition).subs(omega, w_eq))
     d2_eq = sp.simplify(d2.subs(gain_condition).subs(omega, w_eq))

@@ -22,8 +22,10 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import sympy as sp
+
 from swarmstab.derivations import avoidance, nuav, paper
 from swarmstab.derivations.equilibrium import derive_circular_equilibrium
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.linearize import derive_linearization
 from swarmstab.derivations.relative import derive_relative_model
 from swarmstab.derivations.routh import coefficients_of, positive_for, routh_array
@@ -107,7 +109,7 @@ def _relative_item(label: str) -> ErratumResult:
             evidence="printed minus derived expands to exactly 0 (term by term in the relative "
             "variables psi_i = psi + delta_psi_i)",
         )
-    raise AssertionError(f"({label}) no longer agrees with the derivation: terms only printed "
+    raise CheckFailedError(f"({label}) no longer agrees with the derivation: terms only printed "
                          f"{only_p}, only derived {only_d}; it needs an item of its own")
 
 
@@ -124,7 +126,7 @@ def _item_34() -> ErratumResult:
     ) / R
     fixed_p, fixed_d = term_difference(corrected, derived)
     if fixed_p or fixed_d or not (only_p or only_d):
-        raise AssertionError("(34): the '+' correction does not reconcile printed and derived")
+        raise CheckFailedError("(34): the '+' correction does not reconcile printed and derived")
     return ErratumResult(
         equation="34",
         verdict="typo",
@@ -173,7 +175,7 @@ def _item_equilibrium() -> ErratumResult:
     derived = sp.Tuple(eq.separation, eq.point[dpsi1], eq.point[dpsi2], 0, 0, 0)
     same = all(sp.simplify(a - b_) == 0 for a, b_ in zip(printed, derived, strict=True))
     if not same:
-        raise AssertionError("printed equilibrium differs")
+        raise CheckFailedError("printed equilibrium differs")
     mirror = derive_circular_equilibrium("clockwise").equal()
     return ErratumResult(
         equation="section 4.1 equilibrium",
@@ -205,7 +207,7 @@ def _item_40() -> ErratumResult:
     vertical = next(m for m in lin.modes if m.plane == "vertical" and len(m.eigenvalues) == 2)
     ok = all(any(sp.simplify(h - v) == 0 for v in vertical.eigenvalues) for h in halved)
     if not ok:
-        raise AssertionError("(40): halving the printed root does not give the vertical pair")
+        raise CheckFailedError("(40): halving the printed root does not give the vertical pair")
     return ErratumResult(
         equation="40",
         verdict="error",
@@ -225,7 +227,7 @@ def _item_41() -> ErratumResult:
     abbrev = {s: v.subs(R, eq.separation) for s, v in paper.ABBREVIATIONS.items()}
     residuals = [sp.simplify((e.lhs - e.rhs).subs(abbrev)) for e in paper.IDENTITIES_41.expr]
     if any(r != 0 for r in residuals):
-        raise AssertionError(f"(41) residuals {residuals}")
+        raise CheckFailedError(f"(41) residuals {residuals}")
     return ErratumResult(
         equation="41",
         verdict="agrees",
@@ -241,7 +243,7 @@ def _item_stability() -> ErratumResult:
     lin = derive_linearization()
     decided = [positive_for(c, [b]) for c in lin.stability_conditions]
     if not all(decided):
-        raise AssertionError(f"Routh conditions not all positive: {decided}")
+        raise CheckFailedError(f"Routh conditions not all positive: {decided}")
     return ErratumResult(
         equation="section 4.1 stability",
         verdict="agrees",

@@ -7,10 +7,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+
 from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
 )
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.relative import close_loop, derive_relative_model, equal_uavs
 from swarmstab.derivations.routh import RouthResult, coefficients_of, hurwitz_minors, routh_array
 from swarmstab.derivations.store import persistent
@@ -185,7 +187,7 @@ def derive_load_limited_linearization() -> LoadLimitedLinearizationResult:
     if any(A[i, j] != 0 for i in range(3) for j in range(3, 6)) or any(
         A[i, j] != 0 for i in range(3, 6) for j in range(3)
     ):
-        raise AssertionError("saturated Jacobian is not block diagonal")
+        raise CheckFailedError("saturated Jacobian is not block diagonal")
     eig = tuple(sp.simplify(r) for r in sp.roots(sp.Poly(h, lam), multiple=True)) + tuple(
         sp.simplify(r) for r in sp.roots(sp.Poly(v, lam), multiple=True)
     )

@@ -15,7 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+
 from swarmstab.derivations import agent
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.store import persistent
 from swarmstab.derivations.symbols import V, eta_H_max, k, n, w_c
 
@@ -88,7 +90,7 @@ def derive_steady_circle(polygon_sizes: tuple[int, ...] = (2, 3, 4, 5, 6)) -> St
     los_heading = phi + sp.pi  # the LOS to C points back along the radius ...
     los_residual = sp.simplify(-position / r - agent.velocity(los_heading, 0, 1))
     if los_residual != sp.zeros(3, 1):  # ... as this identity confirms
-        raise AssertionError(f"LOS to the centroid is not at phi + pi: {los_residual}")
+        raise CheckFailedError(f"LOS to the centroid is not at phi + pi: {los_residual}")
     error = sp.simplify(los_heading - heading)  # pi/2, inside (-pi, pi]: no wrap needed
     turn_rate = agent.pursuit_rhs(heading, 0, V, k, error, 0)[3]
     radius = sp.solve(sp.Eq(V / r, turn_rate), r)[0]

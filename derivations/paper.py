@@ -10,8 +10,10 @@ is used for both UAVs.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import sympy as sp
+
 from swarmstab.derivations.symbols import V1, V2, R, V, k, n, psi, psi1, psi2, theta, theta1, theta2
 
 
@@ -33,8 +35,8 @@ class PrintedItem:
 
     label: str
     latex: str
-    expr: sp.Basic | None = None
-    values: dict[str, object] = field(default_factory=dict)
+    expr: Any = None  # a SymPy object, or None
+    values: dict[str, Any] = field(default_factory=dict)
 
 
 # --- (32)-(38): relative equations of section 4.1 -------------------------------------------

@@ -19,7 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+
 from swarmstab.derivations import agent
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.store import persistent
 from swarmstab.derivations.symbols import (
     PARAMS,
@@ -154,7 +156,8 @@ def derive_los_rates() -> LOSRatesResult:
         steps.append(DerivationStep(f"d{name}/dt", f"chain rule for {name}", raw))
         steps.append(DerivationStep(f"{name}_dot", f"{name} rate on the chart", simple))
         rates.append(simple)
-    return LOSRatesResult(*rates, steps=tuple(steps))
+    return LOSRatesResult(R_dot=rates[0], psi_dot=rates[1], theta_dot=rates[2],
+                          steps=tuple(steps))
 
 
 def reversed_los_residual() -> sp.Matrix:
@@ -216,7 +219,7 @@ def close_loop(
         ]
     )
     if psi in rhs.free_symbols:  # the LOS azimuth must drop out: rotation invariance about z
-        raise AssertionError("relative model depends on the absolute LOS azimuth psi")
+        raise CheckFailedError("relative model depends on the absolute LOS azimuth psi")
     pursuit = sp.Matrix(
         [rates["psi1_dot"], rates["theta1_dot"], rates["psi2_dot"], rates["theta2_dot"]]
     )

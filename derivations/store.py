@@ -43,6 +43,9 @@ import sympy as sp
 
 F = TypeVar("F", bound=Callable[..., Any])
 _PACKAGE = Path(__file__).resolve().parent
+#: Every persistent derivation by its store name (the tests hold each entry against a fresh
+#: derivation).
+REGISTRY: dict[str, Callable[..., Any]] = {}
 
 
 @functools.lru_cache(maxsize=1)
@@ -131,7 +134,8 @@ def persistent(fn: F) -> F:
     wrapper.fresh = fn  # type: ignore[attr-defined]
     wrapper.store_name = name  # type: ignore[attr-defined]
     wrapper.cache_clear = cached.cache_clear  # type: ignore[attr-defined]
+    REGISTRY[name] = wrapper
     return wrapper  # type: ignore[return-value]
 
 
-__all__ = ["derivation_version", "enabled", "entry_path", "persistent", "store_dir"]
+__all__ = ["REGISTRY", "derivation_version", "enabled", "entry_path", "persistent", "store_dir"]

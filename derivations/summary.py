@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+
 from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,

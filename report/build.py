@@ -9,11 +9,16 @@ The build is deterministic: fixed seeds, a fixed SVG hash salt, no timestamps.
 from __future__ import annotations
 
 import filecmp
+import functools
+import re
+import shutil
+import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import sympy as sp
+
 from swarmstab.derivations import agent, nuav, paper
 from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
@@ -21,6 +26,7 @@ from swarmstab.derivations.equilibrium import (
     derive_weighted_gain,
 )
 from swarmstab.derivations.errata import derive_errata
+from swarmstab.derivations.errors import InputError
 from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
 from swarmstab.derivations.relative import (
     derive_los_rates,
@@ -44,7 +50,6 @@ from swarmstab.stability.outputs import write_atomic
 
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
-RESULTS_DIR = REPORT_DIR / "results"
 EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
                "sensor-range")
 
@@ -286,43 +291,98 @@ def readings_section() -> list[Block]:
     ]
 
 
-def build(out_dir: Path = REPORT_DIR, quick: bool = False, jobs: int = 1) -> list[Path]:
-    """Write the report into ``out_dir`` (its ``figures/`` too); returns the files written.
+#: The sentence of a quick build; :func:`build_kind` reads it back.
+QUICK_MARK = " (quick build)."
 
-    Results come from :data:`RESULTS_DIR` when fresh, else they are computed and cached.
-    """
-    out_dir.mkdir(parents=True, exist_ok=True)
+
+def default_out_dir() -> Path:
+    """``report/`` of the source checkout; ``./swarmstab-report`` for an installed package."""
+    return REPORT_DIR if cache.in_checkout() else Path.cwd() / "swarmstab-report"
+
+
+def build_kind(directory: Path) -> str | None:
+    """``quick`` or ``full`` as the report in ``directory`` says of itself, ``unknown`` when its
+    Markdown carries no build sentence, ``None`` when there is no report."""
+    md = directory / "derivation.md"
+    if not md.is_file():
+        return None
+    head = md.read_text(encoding="utf-8", errors="replace")[:4000]
+    found = re.search(r"Code version [0-9a-f]+( \(quick build\))?\.", head)
+    if found is None:
+        return "unknown"
+    return "quick" if found.group(1) else "full"
+
+
+def _render(out_dir: Path, quick: bool, jobs: int) -> list[Path]:
+    """Write every file of the report into the (new, empty) ``out_dir``."""
     fig_dir = out_dir / "figures"
-    results = {name: cache.load_or_compute(name, quick, RESULTS_DIR, jobs)[0]
-               for name in EXPERIMENTS}
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    results = {name: cache.load_or_compute(name, quick, jobs)[0] for name in EXPERIMENTS}
     version = cache.code_version()
     blocks: list[Block] = [
         Heading(1, TITLE),
         Para("Built from the code by `swarmstab report`; every equation is `sympy.latex` of a "
              "derived object and every number comes from a result row. Code version "
-             f"{version}" + (" (quick build)." if quick else ".")),
+             f"{version}" + (QUICK_MARK if quick else ".")),
         *model_section(), *relative_section(), *errata_section(), *linear_section(),
         *nuav_section(), *validation_section(results, fig_dir), *reproduction_section(results),
         *readings_section(),
     ]
-    md = out_dir / "derivation.md"
-    write_atomic(md, lambda p: p.write_text(to_markdown(blocks)))
-    page = out_dir / "derivation.html"
-    write_atomic(page, lambda p: p.write_text(to_html(blocks, out_dir, TITLE)))
-    return [md, page, *sorted(fig_dir.glob("*.svg"))]
+    (out_dir / "derivation.md").write_text(to_markdown(blocks), encoding="utf-8")
+    (out_dir / "derivation.html").write_text(to_html(blocks, out_dir, TITLE), encoding="utf-8")
+    return [out_dir / "derivation.md", out_dir / "derivation.html",
+            *sorted(fig_dir.glob("*.svg"))]
 
 
-def check(quick: bool = False, committed_dir: Path = REPORT_DIR) -> list[str]:
-    """Rebuild into a temporary directory; return the committed files that differ."""
+def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1) -> list[Path]:
+    """Write the report into ``out_dir`` (its ``figures/`` too); returns the files written.
+
+    Everything is built in a temporary directory first; ``out_dir`` is created and its files
+    replaced (each atomically) only when the whole build has succeeded. Results come from the
+    cache when fresh, else they are computed and cached.
+    """
+    out_dir = default_out_dir() if out_dir is None else out_dir
+    with tempfile.TemporaryDirectory(prefix="swarmstab-report-") as tmp:
+        built = _render(Path(tmp), quick, jobs)
+        (out_dir / "figures").mkdir(parents=True, exist_ok=True)
+        written = []
+        for path in built:
+            target = out_dir / path.relative_to(tmp)
+            write_atomic(target, functools.partial(shutil.copyfile, path))
+            written.append(target)
+    stray = sorted(set((out_dir / "figures").iterdir()) - set(written))
+    for p in stray:
+        print(f"note: {p} is not part of this build", file=sys.stderr)
+    return written
+
+
+def check(quick: bool = False, committed_dir: Path | None = None, jobs: int = 1) -> list[str]:
+    """Rebuild into a temporary directory; return the files of ``committed_dir`` that differ
+    from the rebuild, are missing, or are not part of it (stray files in ``figures/``)."""
+    committed_dir = default_out_dir() if committed_dir is None else committed_dir
+    kind = build_kind(committed_dir)
+    if kind is None:
+        raise InputError(f"no report in {str(committed_dir)!r} (derivation.md is missing)")
+    wanted = "quick" if quick else "full"
+    if kind not in (wanted, "unknown"):
+        raise InputError(f"{str(committed_dir)!r} holds a {kind} build; --check "
+                         f"{'--quick ' if quick else ''}compares a {wanted} build (build one "
+                         f"with 'swarmstab report {'--quick ' if quick else ''}--out DIR')")
     with tempfile.TemporaryDirectory() as tmp:
-        written = build(Path(tmp), quick=quick)
+        written = _render(Path(tmp), quick, jobs)
+        rel = {p.relative_to(tmp) for p in written}
         diffs = []
-        for path in written:
-            rel = path.relative_to(tmp)
-            committed = committed_dir / rel
-            if not committed.exists() or not filecmp.cmp(path, committed, shallow=False):
-                diffs.append(str(rel))
+        for r in sorted(rel):
+            committed = committed_dir / r
+            if not committed.exists() or not filecmp.cmp(Path(tmp) / r, committed,
+                                                         shallow=False):
+                diffs.append(str(r))
+        fig_dir = committed_dir / "figures"
+        if fig_dir.is_dir():
+            diffs += [f"{p.relative_to(committed_dir)} (not part of the build)"
+                      for p in sorted(fig_dir.iterdir()) if p.relative_to(committed_dir)
+                      not in rel]
         return diffs
 
 
-__all__ = ["build", "check"]
+__all__ = ["build", "build_kind", "check", "default_out_dir"]

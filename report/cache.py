@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import sys
 from pathlib import Path
 
 from swarmstab.stability.outputs import write_atomic
@@ -20,7 +22,8 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ("derivations", "stability", "validation")
 #: Modules that cannot change a number (interface, drawing, benchmarking).
 NOT_NUMERIC = {"cli.py", "plotting.py", "progress.py", "bench.py", "baseline.py", "figures.py",
-               "reproduce_figures.py", "summary.py"}
+               "reproduce_figures.py", "summary.py", "store.py", "describe.py", "outputs.py",
+               "plaintext.py", "__init__.py"}
 
 
 def code_version() -> str:
@@ -65,20 +68,69 @@ def experiment_tasks(name: str, quick: bool) -> list[Task]:
     return [t for t in tasks if keep(t.kwargs)]
 
 
-def load_or_compute(name: str, quick: bool, cache: Path, jobs: int = 1) -> tuple[list[Row],
-                                                                                   dict]:
-    """Rows of experiment ``name`` from ``cache`` if fresh, else computed and cached."""
+def in_checkout() -> bool:
+    """Whether the package runs from a source checkout (``pyproject.toml`` beside the
+    folders), where the committed caches live and are rewritten."""
+    return (ROOT / "pyproject.toml").is_file() and (ROOT / "report" / "cache.py").is_file()
+
+
+def committed_dir() -> Path:
+    """The results shipped with the code (``report/results``, package data)."""
+    return Path(__file__).resolve().parent / "results"
+
+
+def writable_dir() -> Path:
+    """Where recomputed results are written: the committed directory in a checkout, else the
+    user cache directory (an installed package never writes into site-packages)."""
+    if in_checkout():
+        return committed_dir()
+    import platformdirs
+
+    root = os.environ.get("SWARMSTAB_CACHE_DIR") or platformdirs.user_cache_dir(
+        "swarmstab", appauthor=False)
+    return Path(root) / "results"
+
+
+def _read(path: Path) -> dict | None:
+    """A cache file's content, or ``None`` (with a note) if it is missing or damaged."""
+    if not path.is_file():
+        return None
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(stored, dict) or not isinstance(stored.get("rows"), list):
+            raise ValueError("no rows")
+        return stored
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        print(f"report: results cache {path} is damaged ({type(exc).__name__}); recomputing",
+              file=sys.stderr)
+        return None
+
+
+def load_or_compute(name: str, quick: bool, jobs: int = 1) -> tuple[list[Row], dict]:
+    """Rows of experiment ``name`` from the cache if fresh, else computed and cached.
+
+    Says on stderr whether the rows come from the cache or are recomputed, and why.
+    """
     tasks = experiment_tasks(name, quick)
     provenance = {"experiment": name, "size": "quick" if quick else "report",
                   "tasks": [t.key for t in tasks], "code_version": code_version()}
-    path = cache / f"{name}-{provenance['size']}.json"
-    if path.exists():
-        stored = json.loads(path.read_text())
+    filename = f"{name}-{provenance['size']}.json"
+    reason = "no cached results"
+    for directory in dict.fromkeys((writable_dir(), committed_dir())):
+        stored = _read(directory / filename)
+        if stored is None:
+            continue
         if stored.get("provenance") == provenance:
+            print(f"report: {name}: cached ({directory / filename})", file=sys.stderr)
             return stored["rows"], provenance
-    rows = run_tasks(name, tasks, None, jobs=jobs, progress=False)
-    cache.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, lambda p: p.write_text(json.dumps(
+        old = stored.get("provenance") or {}
+        reason = "code changed" if old.get("code_version") != provenance["code_version"] \
+            else "tasks changed"
+    print(f"report: {name}: recomputing {len(tasks)} tasks ({reason})", file=sys.stderr)
+    rows = run_tasks(name, tasks, None, jobs=jobs, progress=None)
+    target = writable_dir()
+    target.mkdir(parents=True, exist_ok=True)
+    write_atomic(target / filename, lambda p: p.write_text(json.dumps(
         {"provenance": provenance, "rows": rows}, indent=1, sort_keys=True, allow_nan=False,
         default=str)))
     return rows, provenance

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+
 from swarmstab.derivations.avoidance import TURN_SECTORS
 from swarmstab.stability.angles import wrap
 

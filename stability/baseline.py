@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from swarmstab.stability.avoidance import sector_table
 from swarmstab.stability.rules import COINCIDENT, hashed_scores
 from swarmstab.stability.swarm import StepContext, SwarmModel
@@ -57,7 +58,8 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
     for i in range(N) if uavs is None else uavs:
         gi = base + i
         px, py, pz, psi, theta = (float(v) for v in X[gi])
-        nb, al = [], []
+        nb: list[tuple[int, list[float], float]] = []
+        al: list[tuple[int, list[float], float]] = []
         for j in range(N):
             if j == i:
                 continue
@@ -116,8 +118,8 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
             pf = pn if math.hypot(s, c) < 1e-12 else math.atan2(s, c)
             if nearest[2] > COINCIDENT:
                 targets.append((W[1], pf, 0.5 * (tn + tr)))
-            sa = sum(math.sin(X[base + it[0], 3]) for it in nb)
-            ca = sum(math.cos(X[base + it[0], 3]) for it in nb)
+            sa = sum((math.sin(X[base + it[0], 3]) for it in nb), 0.0)
+            ca = sum((math.cos(X[base + it[0], 3]) for it in nb), 0.0)
             pa = psi if math.hypot(sa, ca) < 1e-12 else math.atan2(sa, ca)
             targets.append((W[4], pa, sum(X[base + it[0], 4] for it in nb) / len(nb)))
         h = m.home[:, gi]

@@ -15,10 +15,16 @@ within the sensor range, so the neighbour search, not an all-to-all sensing, is 
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
+
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.stability.baseline import baseline_commands, baseline_step
 from swarmstab.stability.scenario import Group, Scenario, Weights
 from swarmstab.stability.streams import RunStreams
@@ -29,15 +35,23 @@ NEIGHBOURS = 12.0
 
 @dataclass(frozen=True)
 class BenchRow:
-    """One benchmark case: agent-steps per second, ours and the baseline's, and their ratio."""
+    """One benchmark case: ours and the baseline's figure, both measured in this run, and
+    their ratio (``speedup`` > 1: ours is faster).
+
+    ``unit`` is ``agent-steps/s`` for the simulator cases (higher is better) and ``s`` for the
+    start-up cases (wall time of one command, lower is better; ``speedup`` is then
+    baseline time / our time).
+    """
 
     case: str
+    backend: str
     n: int
     runs: int
     steps: int
-    agent_steps_per_s: float
-    baseline_agent_steps_per_s: float
+    value: float
+    baseline_value: float
     speedup: float
+    unit: str
     baseline_note: str
 
     def as_dict(self) -> dict[str, object]:
@@ -66,7 +80,7 @@ def _prepare(sc: Scenario, runs: int) -> tuple[SwarmModel, np.ndarray, RunStream
     m = SwarmModel(sc, runs)
     streams = RunStreams(list(range(runs)), m.N)
     if sc.groups[0].min_spacing == 0.0 and m.N > 50:  # uniform fill without rejection cost
-        X = []
+        runs_X: list[np.ndarray] = []
         for g in streams.init:
             P = []
             for grp in sc.groups:
@@ -76,8 +90,8 @@ def _prepare(sc: Scenario, runs: int) -> tuple[SwarmModel, np.ndarray, RunStream
                                           np.radians(grp.heading_deg)
                                           + g.uniform(-0.5, 0.5, grp.size),
                                           np.zeros(grp.size)]))
-            X.append(np.concatenate(P))
-        X = np.concatenate(X)
+            runs_X.append(np.concatenate(P))
+        X = np.concatenate(runs_X)
     else:
         X = np.concatenate([initial_state(sc, g) for g in streams.init])
     return m, X, streams
@@ -128,8 +142,11 @@ def _time_baseline(m: SwarmModel, X: np.ndarray, streams: RunStreams, n_runs: in
     return best, agents
 
 
-def run_bench(quick: bool = False) -> list[BenchRow]:
-    """Measure every case; ``quick`` uses fewer steps and smaller baseline samples."""
+def run_bench(quick: bool = False, only: str | None = None) -> list[BenchRow]:
+    """Measure every case; ``quick`` uses fewer steps and smaller baseline samples; ``only``
+    is ``simulator`` or ``startup`` to measure one family."""
+    if only == "startup":
+        return startup_rows(quick)
     rows = []
     sizes = (10, 100, 1000, 10000)
     for n in sizes:
@@ -147,7 +164,8 @@ def run_bench(quick: bool = False) -> list[BenchRow]:
             tb, agents = _time_baseline(m, X, streams, None, sample)
             note = f"{sample} of {n} UAVs timed (cost per UAV is linear in N)"
         base = agents / tb
-        rows.append(BenchRow(f"swarm N={n}", n, 1, steps, ours, base, ours / base, note))
+        rows.append(BenchRow(f"swarm N={n}", "numpy", n, 1, steps, ours, base, ours / base,
+                             "agent-steps/s", note))
     sc = replace(bench_scenario(20), groups=tuple(replace(g, spread=400.0)
                                                   for g in bench_scenario(20).groups))
     runs = 1000
@@ -159,6 +177,44 @@ def run_bench(quick: bool = False) -> list[BenchRow]:
     sample = 3 if quick else 10
     tb, agents = _time_baseline(m, X, streams, sample, None)
     base = agents / tb
-    rows.append(BenchRow(f"batch {runs} x N=20", m.N, runs, steps, ours, base, ours / base,
-                         f"{sample} of {runs} runs timed"))
+    rows.append(BenchRow(f"batch {runs} x N=20", "numpy", m.N, runs, steps, ours, base,
+                         ours / base, "agent-steps/s", f"{sample} of {runs} runs timed"))
+    if only is None:
+        rows += startup_rows(quick)
+    return rows
+
+
+#: Closed-form commands timed by :func:`startup_rows` (their targets with a warm store:
+#: eigen < 1.5 s, errata and locus < 3 s).
+STARTUP_COMMANDS = (("eigen", "--speed", "20", "--gain", "1"), ("errata",),
+                    ("locus", "V", "--values", "5:60:12"), ("derive",))
+
+
+def _wall(argv: tuple[str, ...], env: dict[str, str]) -> float:
+    start = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", *argv], env=env,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                          check=False)
+    elapsed = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise CheckFailedError(f"bench: swarmstab {' '.join(argv)} failed: "
+                               f"{proc.stderr.strip()[-200:]}")
+    return elapsed
+
+
+def startup_rows(quick: bool = False, commands: tuple[tuple[str, ...], ...] = STARTUP_COMMANDS
+                 ) -> list[BenchRow]:
+    """Wall time of each closed-form command in a fresh process with a warm derivation store,
+    against the same command deriving everything afresh (``SWARMSTAB_NO_CACHE=1``)."""
+    rows = []
+    with tempfile.TemporaryDirectory() as store:
+        env = {**os.environ, "SWARMSTAB_CACHE_DIR": store}
+        env.pop("SWARMSTAB_NO_CACHE", None)
+        cold = {**env, "SWARMSTAB_NO_CACHE": "1"}
+        for argv in commands:
+            _wall(argv, env)  # fills the store
+            warm = min(_wall(argv, env) for _ in range(REPEATS))
+            base = min(_wall(argv, cold) for _ in range(1 if quick else REPEATS))
+            rows.append(BenchRow(f"startup: {argv[0]}", "store", 0, 1, 1, warm, base,
+                                 base / warm, "s", "the same command deriving afresh"))
     return rows

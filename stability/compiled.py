@@ -11,6 +11,7 @@ from functools import lru_cache
 
 import numpy as np
 import sympy as sp
+
 from swarmstab.derivations import agent
 from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,

@@ -10,14 +10,16 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
 from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
     derive_weighted_gain,
 )
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.symbols import V, k, w_c
 from swarmstab.stability import compiled
-from swarmstab.stability.errors import InputError, require_positive_finite
+from swarmstab.stability.checks import check_number
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -42,11 +44,13 @@ class EigenParams:
     eta_H_max: float | None = None
 
     def __post_init__(self) -> None:
-        require_positive_finite("speed", self.V)
-        require_positive_finite("gain", self.k)
-        require_positive_finite("weight", self.w_c)
+        object.__setattr__(self, "V", check_number("speed", self.V, "speed"))
+        object.__setattr__(self, "k", check_number("gain", self.k, "gain"))
+        object.__setattr__(self, "w_c", check_number("weight", self.w_c, "positive_weight"))
+        check_number("effective gain w_c k", self.w_c * self.k, "gain")
         if self.eta_H_max is not None:
-            require_positive_finite("eta_max", self.eta_H_max)
+            object.__setattr__(self, "eta_H_max", check_number("eta_max", self.eta_H_max,
+                                                               "acceleration"))
 
 
 @dataclass(frozen=True)
@@ -116,23 +120,27 @@ def evaluate_eigen(params: EigenParams) -> EigenResult:
         radius = float(eq.circle_radii[0].subs({V: params.V, k: k_eff}))
         rate = float(eq.turn_rate.subs({V: params.V, k: k_eff}))
     else:
-        eta = float(params.eta_H_max)
+        eta = float(params.eta_H_max)  # type: ignore[arg-type]  # saturated: a limit is set
         x0 = compiled.load_limited_point()(params.V, k_eff, eta, np.pi)
         J = compiled.saturated_jacobian()(x0, params.V, k_eff, eta)
         closed = compiled.load_limited_eigenvalues()(params.V, k_eff, eta, np.pi)
         R0, radius, rate = float(x0[0]), params.V**2 / eta, eta / params.V
     numeric = np.linalg.eigvals(J)
     if not np.all(np.isfinite(numeric)):
-        raise InputError(f"Jacobian is not finite at speed={params.V!r}, gain={params.k!r}")
+        raise CheckFailedError(f"Jacobian is not finite at speed={params.V!r}, "
+                               f"gain={params.k!r}")
     error = _match_error(closed, numeric)
-    scale = max(1.0, float(np.max(np.abs(closed))))
-    if error > 1e-9 * scale:
-        raise AssertionError(f"closed-form and numeric eigenvalues differ by {error:g}")
+    # every eigenvalue is k/V (or eta/V) times a number of order one: all tolerances are
+    # relative to the spectrum's own scale, never absolute
+    scale = float(np.max(np.abs(closed)))
+    if error > 1e-8 * scale:
+        raise CheckFailedError(f"closed-form and numeric eigenvalues differ by {error:g} "
+                               f"(spectral scale {scale:g})")
     order = np.lexsort((closed.imag, closed.real))
     closed = closed[order]
     zeta, wn = _damping(closed)
     # the closed-form real parts are -k/V, -k/(2V), or exactly 0 on the saturated family
-    tol = 1e-12 * scale
+    tol = 1e-9 * scale
     asymptotic = bool(np.all(closed.real < -tol))
     marginal = bool(not asymptotic and np.all(closed.real < tol))
     return EigenResult(

@@ -15,9 +15,11 @@ from dataclasses import asdict, dataclass
 import control
 import numpy as np
 from scipy.optimize import brentq
+
+from swarmstab.derivations.errors import InputError
 from swarmstab.derivations.symbols import STATE
 from swarmstab.stability import compiled
-from swarmstab.stability.errors import InputError
+from swarmstab.stability.checks import check_number
 
 STATE_NAMES = [str(s) for s in STATE]
 PARAMETERS = ("V", "k", "w_c", "V2", "eta_max")
@@ -128,7 +130,14 @@ class LocusRow:
         return asdict(self)
 
 
-def eigen_locus(parameter: str, values: np.ndarray, V: float = 20.0, k: float = 1.0,
+#: Range kind of each locus parameter (:data:`swarmstab.stability.checks.RANGES`).
+LOCUS_KINDS = {"V": "speed", "V2": "speed", "k": "gain", "w_c": "positive_weight",
+               "eta_max": "acceleration"}
+#: Most points of one locus.
+MAX_LOCUS_POINTS = 10_000
+
+
+def eigen_locus(parameter: str, values: np.ndarray | list[float], V: float = 20.0, k: float = 1.0,
                 w_c: float = 1.0, eta_max: float | None = None) -> list[LocusRow]:
     """Eigenvalues of the two-UAV equilibrium as ``parameter`` runs over ``values``.
 
@@ -138,15 +147,24 @@ def eigen_locus(parameter: str, values: np.ndarray, V: float = 20.0, k: float = 
     """
     if parameter not in PARAMETERS:
         raise InputError(f"parameter must be one of {', '.join(PARAMETERS)}, got {parameter!r}")
+    values = np.asarray(values, float).ravel()
+    if values.size == 0:
+        raise InputError(f"{parameter}: no values given")
+    if values.size > MAX_LOCUS_POINTS:
+        raise InputError(f"{parameter}: {values.size} values; at most {MAX_LOCUS_POINTS}")
+    fixed = {"V": V, "k": k, "w_c": w_c, "eta_max": eta_max}
+    for name, value in fixed.items():
+        if value is not None and name != parameter:
+            check_number(name, value, LOCUS_KINDS[name])
+    for value in values:
+        check_number(f"{parameter} value", value, LOCUS_KINDS[parameter])
     rows = []
-    for value in np.asarray(values, float):
-        if not np.isfinite(value) or value <= 0:
-            raise InputError(f"{parameter} values must be positive and finite, got "
-                             f"{float(value)!r}")
-        p = {"V": V, "k": k, "w_c": w_c, "eta_max": eta_max}
+    for value in values:
+        p: dict[str, float | None] = {"V": V, "k": k, "w_c": w_c, "eta_max": eta_max}
         if parameter != "V2":
-            p[parameter] = value
-        g = p["k"] * p["w_c"]
+            p[parameter] = float(value)
+        g = float(p["k"]) * float(p["w_c"])  # type: ignore[arg-type]
+        check_number("effective gain w_c k", g, "gain")
         if parameter == "V2":
             x = unequal_speed_equilibrium(V, value, g)
             if x is None:
@@ -155,12 +173,13 @@ def eigen_locus(parameter: str, values: np.ndarray, V: float = 20.0, k: float = 
                 continue
             J = compiled.relative_jacobian()(x, (V, value, g, g))
             ev = np.linalg.eigvals(J)
-        elif p["eta_max"] is not None and p["eta_max"] < g * np.pi / 2:
-            x = compiled.load_limited_point()(p["V"], g, p["eta_max"], np.pi)
-            ev = compiled.load_limited_eigenvalues()(p["V"], g, p["eta_max"], np.pi)
+        elif (eta := p["eta_max"]) is not None and eta < g * np.pi / 2:
+            x = compiled.load_limited_point()(p["V"], g, eta, np.pi)
+            ev = compiled.load_limited_eigenvalues()(p["V"], g, eta, np.pi)
         else:
-            x = compiled.equilibrium_point()(p["V"], g)
-            ev = compiled.closed_form_eigenvalues()(p["V"], g)
+            speed = float(p["V"])  # type: ignore[arg-type]  # V is always set
+            x = compiled.equilibrium_point()(speed, g)
+            ev = compiled.closed_form_eigenvalues()(speed, g)
         ev = ev[np.lexsort((ev.imag, ev.real))]
         rows.append(LocusRow(parameter, float(value), True, "", float(x[0]),
                              [[float(e.real), float(e.imag)] for e in ev],

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.spatial import cKDTree
+
 from swarmstab.stability.angles import wrap
 
 DENSE_METRICS_LIMIT = 1500
@@ -106,6 +107,14 @@ class CollisionTracker:
         np.add.at(self.events_between, run[~same[hit][fresh]], 1)
         self._current = np.unique(keys)
         self.ever = np.union1d(self.ever, self._current)
+
+    def pairs_per_run(self) -> tuple[np.ndarray, ...]:
+        """Pairs ``(i, j)`` (indices within the run, ``i < j``) ever in collision, per run."""
+        size = self.runs * self.n
+        I, J = self.ever // size, self.ever % size
+        run = I // self.n
+        return tuple(np.column_stack([I[run == b] - b * self.n, J[run == b] - b * self.n])
+                     for b in range(self.runs))
 
     @property
     def events(self) -> np.ndarray:

@@ -85,6 +85,15 @@ def kdtree_pairs(positions: np.ndarray, cutoff: float) -> PairList:
     return PairList(np.concatenate(Is).astype(np.int64), np.concatenate(Js).astype(np.int64))
 
 
+def count_pairs(positions: np.ndarray, cutoff: float) -> int:
+    """Number of directed pairs closer than ``cutoff`` for positions ``(B, N, 3)``."""
+    total = 0
+    for b in range(positions.shape[0]):
+        tree = cKDTree(positions[b])
+        total += int(tree.count_neighbors(tree, cutoff)) - positions.shape[1]
+    return total
+
+
 def uses_kdtree(n: int, mode: str, dense_limit: int) -> bool:
     """Whether a swarm of ``n`` UAVs per run searches with a k-d tree."""
     if mode == "kdtree":

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
 from swarmstab.stability.simulate import SimulationResult
 
 
@@ -28,43 +29,72 @@ def _save(fig, path: Path) -> None:
     _pyplot().close(fig)
 
 
-def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
-    """Write trajectories (x-y, and x-z in 3D) and D_min / C_max against time to ``path``."""
-    plt = _pyplot()
+#: Axis labels with units of the swept parameters of :func:`plot_loci`.
+PARAMETER_LABELS = {"V": "V (m/s)", "V2": "V2, speed of UAV 2 (m/s)",
+                    "k": "k (m/s^2 per rad)", "w_c": "w_c (cohesion weight, -)",
+                    "eta_max": "eta_H_max (m/s^2)"}
 
+
+def _trajectory_panel(ax, result: SimulationResult, run: int, vertical: bool, colours) -> None:
+    """Paths of every UAV with start (circle) and end (arrow-head along the heading) markers."""
     sc = result.scenario
     S = result.states[run]
-    panels = 3 if sc.dims == 3 else 2
-    fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4.6))
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    c2 = 2 if vertical else 1
     for g_index, g in enumerate(sc.groups):
         members = np.nonzero(result.group == g_index)[0]
         c = colours[g_index % len(colours)]
         for n_i, i in enumerate(members):
-            axes[0].plot(S[:, i, 0], S[:, i, 1], color=c, lw=0.8,
-                         label=g.name if n_i == 0 else None)
-            if sc.dims == 3:
-                axes[1].plot(S[:, i, 0], S[:, i, 2], color=c, lw=0.8)
-    axes[0].set(xlabel="x (m)", ylabel="y (m)", title=f"{sc.name}: trajectories")
+            ax.plot(S[:, i, 0], S[:, i, c2], color=c, lw=0.8,
+                    label=f"group {g.name}" if n_i == 0 else None)
+        ax.plot(S[0, members, 0], S[0, members, c2], "o", ms=4, mfc="white", mec=c,
+                label="start" if g_index == 0 else None)
+        psi, theta = S[-1, members, 3], S[-1, members, 4]
+        u = np.cos(theta) * np.cos(psi)
+        v = np.sin(theta) if vertical else np.cos(theta) * np.sin(psi)
+        ax.quiver(S[-1, members, 0], S[-1, members, c2], u, v, color=c, angles="xy",
+                  scale=25, width=0.006, headwidth=4, label="end, heading" if g_index == 0
+                  else None)
+
+
+def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
+    """Trajectories (x-y, and x-z in 3D) with start and end markers, C_max and the
+    between-group D_min against time, and the within-group D_min on an axis of its own
+    (logarithmic: it is metres where the others are hundreds of metres)."""
+    plt = _pyplot()
+    sc = result.scenario
+    panels = 4 if sc.dims == 3 else 3
+    fig, axes = plt.subplots(1, panels, figsize=(5.0 * panels, 4.6))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    _trajectory_panel(axes[0], result, run, False, colours)
+    axes[0].set(xlabel="x (m)", ylabel="y (m)", title=f"{sc.name}: trajectories (seed "
+                f"{result.seeds[run]})")
     axes[0].set_aspect("equal", adjustable="datalim")
-    axes[0].legend(loc="best", fontsize=8)
+    axes[0].legend(loc="best", fontsize=7)
     if sc.dims == 3:
+        _trajectory_panel(axes[1], result, run, True, colours)
         axes[1].set(xlabel="x (m)", ylabel="z (m)", title="altitude")
-    ax = axes[-1]
     t = result.times
+    ax = axes[-2]
     for g_index, g in enumerate(sc.groups):
         c = colours[g_index % len(colours)]
-        ax.plot(t, result.series["d_min_within"][run, :, g_index], color=c,
-                label=f"D_min {g.name}")
         ax.plot(t, result.series["c_max"][run, :, g_index], color=c, ls="--",
                 label=f"C_max {g.name}")
     if len(sc.groups) > 1:
-        ax.plot(t, result.series["d_min_between"][run], color="k", label="D_min between")
-    ax.set(xlabel="t (s)", ylabel="distance (m)", title="D_min and C_max")
+        ax.plot(t, result.series["d_min_between"][run], color="k", label="D_min between groups")
+    ax.axhline(sc.collision_radius, color="r", lw=0.7, ls=":", label="collision radius")
+    ax.set(xlabel="t (s)", ylabel="distance (m)", title="C_max and D_min between groups")
+    ax.legend(loc="best", fontsize=7)
+    ax = axes[-1]
+    for g_index, g in enumerate(sc.groups):
+        c = colours[g_index % len(colours)]
+        d = result.series["d_min_within"][run, :, g_index]
+        if np.all(np.isfinite(d)):
+            ax.plot(t, np.maximum(d, 1e-3), color=c, label=f"D_min within {g.name}")
+    ax.axhline(sc.collision_radius, color="r", lw=0.7, ls=":", label="collision radius")
+    ax.set(xlabel="t (s)", ylabel="distance (m)", yscale="log", title="D_min within groups")
     ax.legend(loc="best", fontsize=7)
     fig.tight_layout()
     _save(fig, path)
-
 
 
 def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "poles") -> None:
@@ -82,20 +112,37 @@ def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "pole
     _save(fig, path)
 
 
-def plot_loci(path: Path, loci: dict[str, list]) -> None:
-    """Eigenvalue loci (real parts against the parameter) for each swept parameter; values
-    where the equilibrium does not exist are marked, not plotted."""
+def plot_loci(path: Path, loci: dict[str, list], fixed: str = "") -> None:
+    """Eigenvalue loci (real parts against the parameter) for each swept parameter.
+
+    Real eigenvalues and complex pairs are drawn with their own markers (the legend names
+    them); values where the equilibrium does not exist are marked by a dotted red line.
+    ``fixed`` names the parameters held fixed (shown as the figure title).
+    """
     plt = _pyplot()
-    fig, axes = plt.subplots(1, len(loci), figsize=(4.6 * len(loci), 4.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(loci), figsize=(4.8 * len(loci), 4.2), squeeze=False)
     for ax, (name, rows) in zip(axes[0], loci.items(), strict=True):
+        seen: set[str] = set()
         for r in rows:
             if not r.exists:
-                ax.axvline(r.value, color="r", lw=0.8, ls=":")
+                label = "no equilibrium" if "none" not in seen else None
+                seen.add("none")
+                ax.axvline(r.value, color="r", lw=0.8, ls=":", label=label)
                 continue
             ev = np.array([complex(*e) for e in r.eigenvalues])
-            ax.plot([r.value] * len(ev), ev.real, "k.", ms=4)
-        ax.set(xlabel=name, ylabel="Re(lambda) (1/s)", title=f"locus over {name}")
+            for kind, sel, style in (("real eigenvalue", np.abs(ev.imag) <= 1e-12, "ks"),
+                                     ("complex pair (Re)", np.abs(ev.imag) > 1e-12, "b.")):
+                if np.any(sel):
+                    ax.plot([r.value] * int(sel.sum()), ev.real[sel], style, ms=4,
+                            mfc="none" if style == "ks" else None,
+                            label=kind if kind not in seen else None)
+                    seen.add(kind)
+        ax.set(xlabel=PARAMETER_LABELS.get(name, name), ylabel="Re(lambda) (1/s)",
+               title=f"locus over {name}")
         ax.axhline(0, color="k", lw=0.6)
+        ax.legend(fontsize=7, loc="best")
+    if fixed:
+        fig.suptitle(fixed, fontsize=9)
     fig.tight_layout()
     _save(fig, path)
 

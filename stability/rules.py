@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from swarmstab.stability.angles import circular_mean, direction_angles
 
 #: Offsets shorter than this have no direction: a rule aimed at them is inactive

@@ -12,14 +12,12 @@ Angles are given in degrees at input and held in radians inside the simulator.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import tomllib
-from dataclasses import dataclass, field, fields, replace
-from pathlib import Path
-from typing import Any
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar
 
-from swarmstab.stability.errors import InputError
+from swarmstab.derivations.errors import InputError
+from swarmstab.stability.checks import check_choice, check_integer, check_number, check_text
 
 AVOIDANCE = ("none", "gca", "ica")
 COHESION_ZONES = ("beyond-d_min", "all")
@@ -28,28 +26,13 @@ REFERENCES = ("current", "original")
 INTEGRATORS = ("rk4", "sampled")
 SEARCHES = ("auto", "all-pairs", "kdtree")
 
-
-def _finite(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"{name} must be a number, got {value!r}")
-    if not math.isfinite(value):
-        raise InputError(f"{name} must be finite, got {value!r}")
-    return float(value)
-
-
-def _positive(name: str, value: float) -> None:
-    if _finite(name, value) <= 0:
-        raise InputError(f"{name} must be positive, got {value!r}")
-
-
-def _non_negative(name: str, value: float) -> None:
-    if _finite(name, value) < 0:
-        raise InputError(f"{name} must be non-negative, got {value!r}")
-
-
-def _choice(name: str, value: str, options: tuple[str, ...]) -> None:
-    if value not in options:
-        raise InputError(f"{name} must be one of {', '.join(options)}, got {value!r}")
+#: Most integrator steps one run may take (a horizon/dt beyond it is refused before any work).
+MAX_STEPS = 10**7
+#: Largest heading (or pitch) change a step may make at the load-factor limit, rad.
+MAX_TURN_PER_STEP = 0.5
+#: Largest ``dt k W / V`` (W: the sum of the rule weights): the pursuit's linear rate per step.
+#: RK4 is stable up to 2.78 on the negative real axis; 1 keeps its error small.
+MAX_STIFFNESS = 1.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,7 +52,13 @@ class Weights:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            _non_negative(f.name, getattr(self, f.name))
+            object.__setattr__(self, f.name, check_number(f.name, getattr(self, f.name),
+                                                          "weight"))
+
+    @property
+    def total(self) -> float:
+        """Sum of all weights (the gain multiplier when every rule pulls the same way)."""
+        return sum(getattr(self, f.name) for f in fields(self))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -96,19 +85,37 @@ class Group:
     home_distance: float = 1.0e5
 
     def __post_init__(self) -> None:
-        if isinstance(self.size, bool) or not isinstance(self.size, int):
-            raise InputError(f"group {self.name!r}: size must be an integer, got {self.size!r}")
-        if self.size < 1:
-            raise InputError(f"group {self.name!r}: size must be at least 1 (empty group), "
-                             f"got {self.size!r}")
-        for name in ("x", "y", "z", "heading_deg", "pitch_deg"):
-            _finite(f"group {self.name!r}: {name}", getattr(self, name))
-        for name in ("spread", "heading_spread_deg", "min_spacing"):
-            _non_negative(f"group {self.name!r}: {name}", getattr(self, name))
-        _positive(f"group {self.name!r}: home_distance", self.home_distance)
+        check_text("group name", self.name, 40)
+        where = f"group {self.name!r}"
+        check_integer(f"{where}: size", self.size)
+        kinds = {"x": "coordinate", "y": "coordinate", "z": "coordinate",
+                 "heading_deg": "angle", "pitch_deg": "angle", "spread": "length",
+                 "heading_spread_deg": "angle_spread", "min_spacing": "length",
+                 "home_distance": "range"}
+        for name, kind in kinds.items():
+            object.__setattr__(self, name, check_number(f"{where}: {name}", getattr(self, name),
+                                                        kind))
         if abs(self.pitch_deg) >= 90:
-            raise InputError(f"group {self.name!r}: pitch_deg must be inside (-90, 90), "
+            raise InputError(f"{where}: pitch_deg must be inside (-90, 90), "
                              f"got {self.pitch_deg!r}")
+
+    def check_packing(self, dims: int) -> None:
+        """Refuse a spacing that cannot fit: ``size`` discs (balls) of radius
+        ``min_spacing/2`` may cover at most half (3D: 0.3) of the disc (ball) of radius
+        ``spread + min_spacing/2``. Random sequential placement jams near 0.55 (2D) and 0.38
+        (3D), so beyond these fractions the rejection sampler of the initial state would not
+        finish."""
+        if self.size < 2 or self.min_spacing == 0:
+            return
+        limit = 0.5 if dims == 2 else 0.3
+        ratio = 0.5 * self.min_spacing / (self.spread + 0.5 * self.min_spacing)
+        fill = self.size * ratio**dims
+        if fill > limit:
+            space = "disc" if dims == 2 else "ball"
+            raise InputError(f"group {self.name!r}: {self.size} UAVs cannot be placed "
+                             f"{self.min_spacing:g} m apart within spread {self.spread:g} m "
+                             f"(they would fill {fill:.3g} of the {space}; at most "
+                             f"{limit:g} can be placed at random)")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -212,41 +219,105 @@ class Scenario:
     dense_limit: int = 256
     record_every: int = 10
 
+    #: kind of range (:data:`swarmstab.stability.checks.RANGES`) of each numeric field
+    NUMBER_KINDS: ClassVar[dict[str, str]] = {
+        "V": "speed", "k": "gain", "rho": "range", "rho_col": "range", "rho_exp": "range",
+        "d_min": "range", "d1": "range", "d2": "range", "ica_w_c": "weight",
+        "boundary_h": "range", "boundary_v": "range", "w_c_boost": "weight",
+        "eta_H_max": "acceleration", "eta_V_max": "acceleration", "theta_max_deg": "pitch_limit",
+        "sigma": "noise", "z_offset": "coordinate", "y_offset": "coordinate", "dt": "time_step",
+        "horizon": "duration", "redraw_interval": "duration", "collision_radius": "range",
+    }
+    #: options of each choice field
+    CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
+        "avoidance": AVOIDANCE, "cohesion_zone": COHESION_ZONES, "scheme": SCHEMES,
+        "avoid_reference": REFERENCES, "integrator": INTEGRATORS,
+        "neighbour_search": SEARCHES,
+    }
+
     def __post_init__(self) -> None:
+        check_text("name", self.name, 80)
+        check_integer("dims", self.dims)
         if self.dims not in (2, 3):
             raise InputError(f"dims must be 2 or 3, got {self.dims!r}")
+        if not isinstance(self.groups, tuple) or not all(isinstance(g, Group)
+                                                         for g in self.groups):
+            raise InputError(f"groups must be a tuple of Group, got {self.groups!r:.60}")
         if not self.groups:
             raise InputError("groups must hold at least one group, got none")
         names = [g.name for g in self.groups]
         if len(set(names)) != len(names):
             raise InputError(f"group names must be unique, got {names!r}")
-        for name in ("V", "k", "rho", "d_min", "d1", "d2", "dt", "horizon", "redraw_interval",
-                     "collision_radius", "eta_H_max", "eta_V_max", "boundary_h", "boundary_v"):
-            _positive(name, getattr(self, name))
-        for name in ("rho_col", "rho_exp"):
-            if getattr(self, name) is not None:
-                _positive(name, getattr(self, name))
-        for name in ("sigma", "ica_w_c", "w_c_boost"):
-            _non_negative(name, getattr(self, name))
-        for name in ("z_offset", "y_offset"):
-            _finite(name, getattr(self, name))
-        if not 0 < _finite("theta_max_deg", self.theta_max_deg) < 90:
-            raise InputError(f"theta_max_deg must be inside (0, 90), got {self.theta_max_deg!r}")
-        _choice("avoidance", self.avoidance, AVOIDANCE)
-        _choice("cohesion_zone", self.cohesion_zone, COHESION_ZONES)
-        _choice("scheme", self.scheme, SCHEMES)
-        _choice("avoid_reference", self.avoid_reference, REFERENCES)
-        _choice("integrator", self.integrator, INTEGRATORS)
-        _choice("neighbour_search", self.neighbour_search, SEARCHES)
-        for name in ("seed", "record_every", "dense_limit"):
+        for name in ("weights", "alien_weights"):
+            if not isinstance(getattr(self, name), Weights):
+                raise InputError(f"{name} must be Weights, got {getattr(self, name)!r:.60}")
+        for name, kind in self.NUMBER_KINDS.items():
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int):
-                raise InputError(f"{name} must be an integer, got {value!r}")
-        if self.seed < 0:
-            raise InputError(f"seed must be non-negative, got {self.seed!r}")
-        if self.record_every < 1 or self.dense_limit < 2:
-            raise InputError(f"record_every must be >= 1 and dense_limit >= 2, got "
-                             f"{self.record_every!r}, {self.dense_limit!r}")
+            if value is None and name in ("rho_col", "rho_exp"):
+                continue
+            object.__setattr__(self, name, check_number(name, value, kind))
+        for name, options in self.CHOICES.items():
+            check_choice(name, getattr(self, name), options)
+        check_integer("seed", self.seed, "seed")
+        check_integer("record_every", self.record_every)
+        check_integer("dense_limit", self.dense_limit)
+        if self.dense_limit < 2:
+            raise InputError(f"dense_limit must be at least 2, got {self.dense_limit!r}")
+        if self.n_uavs > 10**6:
+            raise InputError(f"the groups hold {self.n_uavs} UAVs; at most 1e6 per run")
+        self._check_geometry()
+        self._check_time_grid()
+        self._check_avoidance()
+
+    def _check_geometry(self) -> None:
+        for g in self.groups:
+            g.check_packing(self.dims)
+            if self.dims == 2:
+                for name in ("z", "pitch_deg"):
+                    if getattr(g, name) != 0:
+                        raise InputError(f"group {g.name!r}: {name} = {getattr(g, name):g} has "
+                                         f"no effect in 2D (dims = 2); set dims = 3 or 0")
+            elif abs(g.pitch_deg) > self.theta_max_deg:
+                raise InputError(f"group {g.name!r}: pitch_deg = {g.pitch_deg:g} exceeds the "
+                                 f"pitch limit theta_max_deg = {self.theta_max_deg:g}")
+        if self.dims == 2 and self.z_offset != 0:
+            raise InputError(f"z_offset = {self.z_offset:g} has no effect in 2D (dims = 2); "
+                             f"set dims = 3 or 0")
+
+    def _check_time_grid(self) -> None:
+        """The step fits the horizon and the dynamics (:data:`MAX_TURN_PER_STEP`,
+        :data:`MAX_STIFFNESS`)."""
+        dt, T = self.dt, self.horizon
+        if dt > T:
+            raise InputError(f"dt = {dt:g} s is longer than the horizon = {T:g} s")
+        steps = T / dt
+        if steps > MAX_STEPS:
+            raise InputError(f"horizon / dt = {steps:.3g} steps exceeds the limit of "
+                             f"{MAX_STEPS:.0e} steps per run; raise dt or shorten the horizon")
+        if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+            raise InputError(f"horizon = {T:g} s is not a whole number of steps of dt = {dt:g} s")
+        if self.redraw_interval < dt:
+            raise InputError(f"redraw_interval = {self.redraw_interval:g} s is shorter than one "
+                             f"step dt = {dt:g} s")
+        weight = self.rule_weight_total
+        turn = dt * min(self.eta_H_max, self.k * math.pi * weight) / self.V
+        if turn > MAX_TURN_PER_STEP:
+            raise InputError(f"dt = {dt:g} s allows {turn:.3g} rad of turn per step at the "
+                             f"load-factor limit (eta_H_max / V = {self.eta_H_max / self.V:.3g} "
+                             f"rad/s); at most {MAX_TURN_PER_STEP} rad: reduce dt")
+        if self.dims == 3:
+            climb = dt * min(self.eta_V_max, self.k * math.pi * weight) / self.V
+            if climb > MAX_TURN_PER_STEP:
+                raise InputError(f"dt = {dt:g} s allows {climb:.3g} rad of pitch change per "
+                                 f"step (eta_V_max / V = {self.eta_V_max / self.V:.3g} rad/s); "
+                                 f"at most {MAX_TURN_PER_STEP} rad: reduce dt")
+        stiffness = dt * self.k * weight / self.V
+        if stiffness > MAX_STIFFNESS:
+            raise InputError(f"dt k W / V = {stiffness:.3g} (dt = {dt:g} s, k = {self.k:g}, "
+                             f"summed weights W = {weight:g}, V = {self.V:g} m/s) exceeds "
+                             f"{MAX_STIFFNESS}: the step is too long for the pursuit law")
+
+    def _check_avoidance(self) -> None:
         if self.avoidance == "ica" and not self.d1 > self.d2:
             raise InputError(f"ICA needs d1 > d2 (31), got d1={self.d1!r}, d2={self.d2!r}")
         if self.avoidance == "ica" and self.rho_col is not None and self.rho_exp is not None \
@@ -258,6 +329,21 @@ class Scenario:
                              f"got {len(self.groups)}")
 
     # --- derived values -----------------------------------------------------------------
+    @property
+    def rule_weight_total(self) -> float:
+        """Largest sum of the rule weights in use (nominal; with avoidance also the "alien
+        detected" set, with ICA's cohesion weight or the boosted cohesion of the
+        cohesion-enhancement scheme): the factor of ``k`` in the heading rate."""
+        totals = [self.weights.total]
+        if self.avoidance != "none":
+            alien = self.alien_weights.total
+            if self.avoidance == "ica":
+                alien += self.ica_w_c - self.alien_weights.w_c
+            totals.append(alien)
+            if self.avoidance == "gca" and self.scheme == "cohesion-enhancement":
+                totals.append(alien - self.alien_weights.w_c + self.w_c_boost)
+        return max(totals)
+
     @property
     def n_uavs(self) -> int:
         """Total number of UAVs."""
@@ -302,10 +388,10 @@ def _pair(dims: int, separation: float, heading_deg: float, lateral: float = 0.0
 
 
 def _presets() -> dict[str, Scenario]:
-    base2 = dict(dims=2, V=20.0, rho=600.0, d_min=125.0, weights=W51, alien_weights=W51_ALIEN,
-                 horizon=250.0)
-    base3 = dict(dims=3, V=20.0, rho=600.0, d_min=100.0, weights=W52, alien_weights=W52_ALIEN,
-                 horizon=250.0)
+    base2: dict[str, Any] = dict(dims=2, V=20.0, rho=600.0, d_min=125.0, weights=W51,
+                                 alien_weights=W51_ALIEN, horizon=250.0)
+    base3: dict[str, Any] = dict(dims=3, V=20.0, rho=600.0, d_min=100.0, weights=W52,
+                                 alien_weights=W52_ALIEN, horizon=250.0)
     return {
         "gca-2d-head-on": Scenario(name="gca-2d-head-on", groups=_pair(2, 3000, 0.0),
                                    avoidance="gca", **base2),
@@ -330,124 +416,3 @@ def _presets() -> dict[str, Scenario]:
 
 
 PRESETS: dict[str, Scenario] = _presets()
-
-
-# --- loading and overriding ------------------------------------------------------------------
-def _coerce(name: str, text: str, current: Any) -> Any:
-    """Parse the text of ``--set name=text`` to the type of the field's current value."""
-    if isinstance(current, bool):
-        if text.lower() in ("true", "1", "yes"):
-            return True
-        if text.lower() in ("false", "0", "no"):
-            return False
-        raise InputError(f"{name} must be true or false, got {text!r}")
-    if isinstance(current, int):
-        try:
-            return int(text)
-        except ValueError:
-            raise InputError(f"{name} must be an integer, got {text!r}") from None
-    if isinstance(current, float) or current is None:
-        if current is None and text.lower() == "none":
-            return None
-        try:
-            return float(text)
-        except ValueError:
-            raise InputError(f"{name} must be a number, got {text!r}") from None
-    return text
-
-
-_SCENARIO_FIELDS = {f.name: f for f in fields(Scenario)}
-_WEIGHT_FIELDS = {f.name for f in fields(Weights)}
-_GROUP_FIELDS = {f.name for f in fields(Group)}
-
-
-def _build(cls: type, data: dict[str, Any], where: str) -> Any:
-    known = {f.name for f in fields(cls)}
-    unknown = sorted(set(data) - known)
-    if unknown:
-        raise InputError(f"unknown key {unknown[0]!r} in {where}")
-    try:
-        return cls(**data)
-    except TypeError as exc:  # a missing required field
-        raise InputError(f"{where}: {exc}") from None
-
-
-def apply_overrides(scenario: Scenario, assignments: list[str]) -> Scenario:
-    """Apply ``key=value`` overrides: scenario fields, ``weights.w_c``, ``alien_weights.w_av``,
-    ``groupN.field`` (N counted from 1), or ``groups.field`` (every group)."""
-    for item in assignments:
-        if "=" not in item:
-            raise InputError(f"--set expects key=value, got {item!r}")
-        key, text = (s.strip() for s in item.split("=", 1))
-        head, _, tail = key.partition(".")
-        if head in ("weights", "alien_weights") and tail:
-            if tail not in _WEIGHT_FIELDS:
-                raise InputError(f"unknown key {key!r}")
-            current = getattr(scenario, head)
-            value = _coerce(key, text, getattr(current, tail))
-            scenario = replace(scenario, **{head: replace(current, **{tail: value})})
-        elif (head.startswith("group") and tail) and (head == "groups" or head[5:].isdigit()):
-            if tail not in _GROUP_FIELDS:
-                raise InputError(f"unknown key {key!r}")
-            if head == "groups":
-                targets = range(len(scenario.groups))
-            else:
-                index = int(head[5:]) - 1
-                if not 0 <= index < len(scenario.groups):
-                    raise InputError(f"{key!r}: there are {len(scenario.groups)} groups")
-                targets = [index]
-            groups = list(scenario.groups)
-            for i in targets:
-                value = _coerce(key, text, getattr(groups[i], tail))
-                groups[i] = replace(groups[i], **{tail: value})
-            scenario = replace(scenario, groups=tuple(groups))
-        elif key in _SCENARIO_FIELDS and key not in ("groups", "weights", "alien_weights"):
-            value = _coerce(key, text, getattr(scenario, key))
-            scenario = replace(scenario, **{key: value})
-        else:
-            raise InputError(f"unknown key {key!r}")
-    return scenario
-
-
-def scenario_from_mapping(data: dict[str, Any], where: str = "scenario") -> Scenario:
-    """Build a scenario from a TOML-shaped mapping; ``base = "preset"`` starts from a preset."""
-    data = dict(data)
-    base_name = data.pop("base", None)
-    if base_name is not None:
-        if base_name not in PRESETS:
-            raise InputError(f"unknown preset {base_name!r} in {where}; known: "
-                             f"{', '.join(PRESETS)}")
-        merged = dataclasses.asdict(PRESETS[base_name])
-        merged["groups"] = [dict(g) for g in merged["groups"]]
-        for key, value in data.items():
-            if key in ("weights", "alien_weights") and isinstance(value, dict):
-                merged[key] = {**merged[key], **value}
-            else:
-                merged[key] = value
-        data = merged
-    for key in ("weights", "alien_weights"):
-        if key in data:
-            if not isinstance(data[key], dict):
-                raise InputError(f"{key} must be a table in {where}")
-            data[key] = _build(Weights, data[key], f"{where} [{key}]")
-    if "groups" in data:
-        if not isinstance(data["groups"], list):
-            raise InputError(f"groups must be an array of tables in {where}")
-        data["groups"] = tuple(_build(Group, dict(g), f"{where} [[groups]]")
-                               for g in data["groups"])
-    return _build(Scenario, data, where)
-
-
-def load_scenario(spec: str) -> Scenario:
-    """A preset name or the path of a TOML file."""
-    if spec in PRESETS:
-        return PRESETS[spec]
-    path = Path(spec)
-    if path.suffix != ".toml" or not path.exists():
-        raise InputError(f"unknown preset or missing TOML file {spec!r}; presets: "
-                         f"{', '.join(PRESETS)}")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"malformed TOML file {spec!r}: {exc}") from None
-    return scenario_from_mapping(data, where=path.name)

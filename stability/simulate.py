@@ -4,9 +4,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+
+from swarmstab.derivations.errors import InputError
+from swarmstab.stability.budget import check_memory, estimate_memory
+from swarmstab.stability.checks import check_integer
 from swarmstab.stability.metrics import CollisionTracker, frame_metrics
+from swarmstab.stability.neighbours import count_pairs
 from swarmstab.stability.scenario import Scenario
 from swarmstab.stability.streams import RunStreams
 from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
@@ -34,6 +40,9 @@ class SimulationResult:
     collisions_between, safety
         Per-run values from the per-step pair distances (events: a pair entering the
         collision radius).
+    collision_pairs
+        Per run, the pairs ``(i, j)`` (UAV indices, ``i < j``) ever within the collision
+        radius.
     """
 
     scenario: Scenario
@@ -48,17 +57,67 @@ class SimulationResult:
     collisions_within: np.ndarray
     collisions_between: np.ndarray
     safety: np.ndarray
+    collision_pairs: tuple[np.ndarray, ...]
 
-    def summary(self, run: int = 0) -> dict[str, object]:
-        """Scalar summary of one run (JSON-ready): minima and maxima over the run."""
+    def collided_uavs(self, run: int = 0) -> dict[str, object]:
+        """UAVs that came within the collision radius, from the pairs ever in collision.
+
+        Returns ``within`` (per group: how many of its UAVs came within the radius of another
+        UAV of the same group), ``within_pairs`` (pairs per group), ``between`` (per group: how
+        many of its UAVs came within the radius of a UAV of another group) and
+        ``between_pairs``.
+        """
+        pairs = self.collision_pairs[run]
+        G = len(self.scenario.groups)
+        within: list[set[int]] = [set() for _ in range(G)]
+        between: list[set[int]] = [set() for _ in range(G)]
+        within_pairs, between_pairs = [0] * G, 0
+        for i, j in pairs:
+            gi, gj = int(self.group[i]), int(self.group[j])
+            if gi == gj:
+                within[gi].update((int(i), int(j)))
+                within_pairs[gi] += 1
+            else:
+                between[gi].add(int(i))
+                between[gj].add(int(j))
+                between_pairs += 1
+        return {"within": [len(s) for s in within], "within_pairs": within_pairs,
+                "between": [len(s) for s in between], "between_pairs": between_pairs}
+
+    def summary(self, run: int = 0) -> dict[str, Any]:
+        """Scalar summary of one run (JSON-ready): minima and maxima over the run.
+
+        A value that does not exist is ``None`` and ``missing`` says why (a group of one UAV
+        has no within-group distance; one group has no between-group distance).
+        """
         s = self.series
-        names = [g.name for g in self.scenario.groups]
-        between = float(np.min(s["d_min_between"][run])) if len(names) > 1 else None
+        sc = self.scenario
+        names = [g.name for g in sc.groups]
+        missing: dict[str, str] = {}
+        d_within: list[float | None] = []
+        for g, grp in enumerate(sc.groups):
+            if grp.size < 2:
+                d_within.append(None)
+                missing[f"d_min_within[{g}]"] = (f"group {grp.name} has one UAV: no pair "
+                                                 f"within the group")
+            else:
+                d_within.append(float(np.min(s["d_min_within"][run][:, g])))
+        between: float | None = None
+        closest: float | None = None
+        if len(names) > 1:
+            between = float(np.min(s["d_min_between"][run]))
+            closest = float(self.min_separation_between[run])
+        else:
+            for key in ("d_min_between", "min_separation_between"):
+                missing[key] = "one group only: no between-group distance"
+        collided = self.collided_uavs(run)
         return {
-            "scenario": self.scenario.name,
+            "scenario": sc.name,
             "seed": self.seeds[run],
             "groups": names,
-            "d_min_within": [float(v) for v in np.min(s["d_min_within"][run], axis=0)],
+            "group_sizes": [g.size for g in sc.groups],
+            "collision_radius": sc.collision_radius,
+            "d_min_within": d_within,
             "d_min_between": between,
             "c_max": [float(v) for v in np.max(s["c_max"][run], axis=0)],
             "c_max_final": [float(v) for v in s["c_max"][run, -1]],
@@ -66,15 +125,17 @@ class SimulationResult:
             "collisions": int(self.collisions[run]),
             "collisions_within": int(self.collisions_within[run]),
             "collisions_between": int(self.collisions_between[run]),
+            "collided_within": collided["within"],
+            "collided_between": collided["between"],
             "min_separation": float(self.min_separation[run]),
-            "min_separation_between": float(self.min_separation_between[run])
-            if len(names) > 1 else None,
+            "min_separation_between": closest,
             "safety": float(self.safety[run]),
             "order_mean": [float(v) for v in np.mean(s["order"][run], axis=0)],
             "heading_deviation_max_deg": [float(v) for v in
                                           np.degrees(np.max(s["heading_deviation"][run], axis=0))],
             "pitch_deviation_max_deg": [float(v) for v in
                                         np.degrees(np.max(s["pitch_deviation"][run], axis=0))],
+            "missing": missing,
         }
 
 
@@ -85,9 +146,23 @@ def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
     The same seed gives the same bytes whether run alone or inside a batch.
     """
     seeds = tuple(int(s) for s in (seeds if seeds is not None else [scenario.seed]))
+    if not seeds:
+        raise InputError("simulate needs at least one seed")
+    for s in seeds:
+        check_integer("seed", s, "seed")
     model = SwarmModel(scenario, len(seeds))
+    n_frames = (scenario.steps // scenario.record_every + 2) if record else 2
+    what = f"simulating {scenario.name} ({len(seeds)} runs of {model.N} UAVs)"
+    if not model.kdtree:
+        check_memory(estimate_memory(model.B, model.N, n_frames, model.B * model.N
+                                     * (model.N - 1)), what)
+    else:
+        check_memory(estimate_memory(model.B, model.N, n_frames, 0), what)
     streams = RunStreams(list(seeds), model.N)
     X = np.concatenate([initial_state(scenario, g) for g in streams.init])
+    if model.kdtree:  # the pair count of a large swarm is known once it is placed
+        check_memory(estimate_memory(model.B, model.N, n_frames, 1.5 * count_pairs(
+            X[:, :3].reshape(model.B, model.N, 3), scenario.rho)), what)
     tracker = CollisionTracker(model.B, model.N, scenario.collision_radius)
     steps, dt = scenario.steps, scenario.dt
     frames, times = [X.copy()], [0.0]
@@ -138,4 +213,5 @@ def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
         collisions_within=tracker.events_within,
         collisions_between=tracker.events_between,
         safety=tracker.safety(n_pairs),
+        collision_pairs=tracker.pairs_per_run(),
     )

@@ -23,9 +23,9 @@ class RunStreams:
         self.init = [np.random.default_rng(c[0]) for c in children]
         self._noise = [np.random.default_rng(c[1]) for c in children]
         self._follow = [np.random.default_rng(c[2]) for c in children]
-        self._noise_buf: np.ndarray | None = None
+        self._noise_buf = np.zeros((0, len(self.seeds), self.n, 3))
         self._noise_pos = CHUNK
-        self._key_buf: np.ndarray | None = None
+        self._key_buf = np.zeros((0, len(self.seeds), self.n), dtype=np.uint64)
         self._key_pos = CHUNK
 
     def noise(self) -> np.ndarray:

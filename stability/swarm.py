@@ -16,10 +16,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from swarmstab.derivations.errors import InputError
 from swarmstab.stability import compiled
 from swarmstab.stability.angles import wrap
 from swarmstab.stability.avoidance import avoidance_command
-from swarmstab.stability.errors import InputError
 from swarmstab.stability.neighbours import (
     PairList,
     SplitPairs,
@@ -79,30 +80,53 @@ def layout_of(sc: Scenario) -> Layout:
     return Layout(len(group), np.array(group), len(sc.groups), np.array(home), np.array(course))
 
 
+def _place_group(sc: Scenario, g_index: int, rng: np.random.Generator) -> list[np.ndarray]:
+    """Rejection-sample one group's positions: uniform in the disc/ball, ``min_spacing`` apart.
+
+    Each try draws one uniform 3-vector; a try is kept when it lies in the unit ball and no
+    placed UAV is closer than ``min_spacing``. Placed UAVs are hashed into cells of side
+    at least ``min_spacing``, so only the neighbouring cells are compared (the same decisions as
+    comparing with every placed UAV, in time linear in the group size).
+    """
+    g = sc.groups[g_index]
+    centre = group_centre(sc, g_index)
+    placed: list[np.ndarray] = []
+    cells: dict[tuple[int, ...], list[int]] = {}
+    side = g.min_spacing
+    cell_side = max(side, (g.spread + 1.0) * 1e-3)  # any cell >= side is exact; bounded count
+    around = [np.array(o) for o in np.ndindex(3, 3, 3)]
+    tries = 0
+    while len(placed) < g.size:
+        tries += 1
+        if tries > 2000 * g.size:
+            raise InputError(f"group {g.name!r}: cannot place {g.size} UAVs "
+                             f"{g.min_spacing} m apart within spread {g.spread} m")
+        u = rng.uniform(-1.0, 1.0, 3)
+        if sc.dims == 2:
+            u[2] = 0.0
+        if u @ u > 1.0:
+            continue
+        p = centre + g.spread * u
+        if side > 0:
+            cell = np.floor(p / cell_side).astype(np.int64)
+            near = (q for o in around for q in cells.get(tuple(cell + o - 1), ()))
+            if any(np.linalg.norm(p - placed[q]) < side for q in near):
+                continue
+            cells.setdefault(tuple(cell), []).append(len(placed))
+        placed.append(p)
+    return placed
+
+
 def initial_state(sc: Scenario, rng: np.random.Generator) -> np.ndarray:
     """Draw one run's initial states, shape ``(N, 5)``, from the groups' recipes.
 
     Positions are uniform in a disc (2D) or ball (3D) of radius ``spread`` with at least
-    ``min_spacing`` between UAVs of a group (rejection sampling).
+    ``min_spacing`` between UAVs of a group (rejection sampling, :func:`_place_group`);
+    headings uniform within ``heading_spread_deg`` of the group's heading.
     """
     rows = []
     for g_index, g in enumerate(sc.groups):
-        centre = group_centre(sc, g_index)
-        placed: list[np.ndarray] = []
-        tries = 0
-        while len(placed) < g.size:
-            tries += 1
-            if tries > 2000 * g.size:
-                raise InputError(f"group {g.name!r}: cannot place {g.size} UAVs "
-                                 f"{g.min_spacing} m apart within spread {g.spread} m")
-            u = rng.uniform(-1.0, 1.0, 3)
-            if sc.dims == 2:
-                u[2] = 0.0
-            if u @ u > 1.0:
-                continue
-            p = centre + g.spread * u
-            if all(np.linalg.norm(p - q) >= g.min_spacing for q in placed):
-                placed.append(p)
+        placed = _place_group(sc, g_index, rng)
         spread = np.radians(g.heading_spread_deg)
         for p in placed:
             psi = np.radians(g.heading_deg) + rng.uniform(-spread, spread)

@@ -1,21 +1,36 @@
-"""The ``swarmstab`` command: the one composition root of the project.
+"""The ``swarmstab`` command line: the composition root of the project.
 
 Subcommands import what they need lazily, so ``swarmstab --help`` is instant. Bad input gets
-one error line on stderr and exit status 2, never a traceback.
+one error line on stderr and exit status 2, a failed internal check one line and status 3,
+never a traceback; a closed output pipe (``swarmstab errata | head``) ends quietly.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
-from swarmstab.stability.errors import InputError, require_positive_finite
+from swarmstab.derivations.errors import CheckFailedError, InputError
 
 EXIT_USAGE = 2
+EXIT_CHECK = 3
+EXIT_INTERNAL = 70
+EXIT_PIPE = 141
+
+DESCRIPTION = """\
+swarmstab checks the stability analysis of UAV swarms that pursue each other and the
+collision avoidance between UAV clusters of the paper "Collision avoidance between UAV clusters
+using swarm intelligence techniques": the exact derivation of its equations (derive, eigen,
+locus, errata), a nonlinear simulator of N UAVs with the five swarm rules and group-wise (GCA)
+or individual (ICA) collision avoidance (simulate, bench), experiments that hold the two
+against each other and against the paper's tables (validate, reproduce), and the derivation
+report built from all of it (report)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,15 +40,50 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
 
 
-def _positive(name: str):
+def _number(name: str, kind: str) -> Callable[[str], float]:
+    """An argparse type: a number inside the documented range ``kind``."""
+    from swarmstab.stability.checks import check_number
+
     def parse(text: str) -> float:
         try:
-            return require_positive_finite(name, text)
+            return check_number(name, text, kind)
         except InputError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
 
     parse.__name__ = name
     return parse
+
+
+def _count(name: str, lo: int = 1, hi: int = 10**6) -> Callable[[str], int]:
+    """An argparse type: an integer in ``[lo, hi]``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"{name} must be within [{lo}, {hi}], got {value}")
+        return value
+
+    parse.__name__ = name
+    return parse
+
+
+def _print_json(payload: Any) -> None:
+    """Strict JSON on stdout: non-finite numbers become null, listed under ``missing``."""
+    from swarmstab.stability.outputs import json_ready
+
+    missing: dict[str, str] = {}
+    plain = json_ready(payload, missing)
+    if missing:
+        if isinstance(plain, dict):
+            plain.setdefault("missing", {}).update(
+                {k: v for k, v in missing.items() if k not in plain.get("missing", {})})
+        else:
+            print("note: non-finite values written as null: " + ", ".join(
+                f"{k} ({v})" for k, v in missing.items()), file=sys.stderr)
+    print(json.dumps(plain, indent=1, allow_nan=False))
 
 
 def _cmd_derive(args: argparse.Namespace) -> int:
@@ -65,7 +115,7 @@ def _cmd_eigen(args: argparse.Namespace) -> int:
         EigenParams(V=args.speed, k=args.gain, w_c=args.weight, eta_H_max=args.eta_max)
     )
     if args.json:
-        print(json.dumps(result.as_dict(), indent=2, allow_nan=False))
+        _print_json(result.as_dict())
         return 0
     print(f"speed V = {result.speed:g} m/s, gain k = {result.gain:g}, weight w_c = "
           f"{result.weight:g} (effective gain {result.effective_gain:g})")
@@ -89,19 +139,22 @@ def _cmd_eigen(args: argparse.Namespace) -> int:
 
 def _cmd_errata(args: argparse.Namespace) -> int:
     from swarmstab.derivations.errata import derive_errata
+    from swarmstab.derivations.plaintext import latex_to_text
 
     items = derive_errata()
     if args.json:
-        print(json.dumps([e.as_dict() for e in items], indent=2))
+        _print_json([e.as_dict() for e in items])
         return 0
     counts: dict[str, int] = {}
+    show = (lambda t: t) if args.latex else latex_to_text
     for e in items:
         counts[e.verdict] = counts.get(e.verdict, 0) + 1
         print(f"({e.equation}) {e.verdict.upper()}")
-        for label, text in (("consequence", e.consequence), ("evidence", e.evidence)):
-            wrapped = textwrap.fill(text, width=96, initial_indent=f"    {label}: ",
-                                    subsequent_indent="        ")
-            print(wrapped)
+        for label, text in (("printed", e.printed), ("derived", e.derived),
+                            ("consequence", e.consequence), ("evidence", e.evidence)):
+            print(textwrap.fill(show(text), width=96, initial_indent=f"    {label}: ",
+                                subsequent_indent="        ", break_long_words=False,
+                                break_on_hyphens=False))
     print("\n" + ", ".join(f"{v}: {c}" for v, c in sorted(counts.items())))
     return 0
 
@@ -111,105 +164,114 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from swarmstab.stability.outputs import check_writable, write_atomic
+    from swarmstab.stability.describe import describe_batch, describe_run
+    from swarmstab.stability.outputs import PLOT_FORMATS, OutputSet, check_output_file
     from swarmstab.stability.progress import ProgressBar
-    from swarmstab.stability.scenario import apply_overrides, load_scenario
+    from swarmstab.stability.scenario_io import apply_overrides, load_scenario
     from swarmstab.stability.simulate import simulate
 
+    plot_path = check_output_file(args.plot, "--plot", PLOT_FORMATS) \
+        if args.plot is not None else None
+    save_path = check_output_file(args.save, "--save", ("npz",)) \
+        if args.save is not None else None
+    if plot_path is not None and save_path is not None and \
+            plot_path.resolve() == save_path.resolve():
+        raise InputError(f"--plot and --save name the same file {args.plot!r}")
     scenario = apply_overrides(load_scenario(args.scenario), args.set or [])
-    plot_path = check_writable(args.plot, "--plot") if args.plot else None
-    save_path = check_writable(args.save, "--save") if args.save else None
-    if args.runs < 1:
-        raise InputError(f"--runs must be at least 1, got {args.runs!r}")
+    if scenario.seed + args.runs - 1 > 2**63 - 1:
+        raise InputError(f"seed + runs - 1 must be below 2^63, got seed {scenario.seed}")
     seeds = [scenario.seed + r for r in range(args.runs)]
     bar = ProgressBar(f"simulate {scenario.name}", enabled=None if not args.quiet else False)
     result = simulate(scenario, seeds=seeds, progress=bar)
-    summary = result.summary(0)
-    if args.runs > 1:
-        summary["batch"] = [result.summary(r) for r in range(args.runs)]
+    summaries = [result.summary(r) for r in range(args.runs)]
+    outputs = OutputSet()
     if save_path is not None:
-        def save(tmp):
+        def save(tmp: Path) -> None:
             with open(tmp, "wb") as fh:
                 np.savez_compressed(
                     fh, times=result.times, states=result.states, group=result.group,
                     seeds=np.array(result.seeds),
                     scenario=json.dumps(dataclasses.asdict(scenario)),
                 )
-        write_atomic(save_path, save)
+        outputs.add(save_path, save)
     if plot_path is not None:
         from swarmstab.stability.plotting import plot_simulation
 
-        write_atomic(plot_path, lambda tmp: plot_simulation(result, tmp))
+        outputs.add(plot_path, lambda tmp: plot_simulation(result, tmp))
+    outputs.commit()
     if args.json:
-        print(json.dumps(summary, indent=2, allow_nan=False, default=_json_default))
+        payload = dict(summaries[0])
+        if args.runs > 1:
+            payload["batch"] = summaries
+        _print_json(payload)
         return 0
-    print(f"scenario {scenario.name}: {scenario.n_uavs} UAVs in {len(scenario.groups)} groups, "
-          f"{scenario.dims}D, avoidance={scenario.avoidance}, scheme={scenario.scheme}, "
-          f"horizon {scenario.horizon:g} s, seed {scenario.seed}")
-    for key, value in summary.items():
-        if key not in ("batch", "scenario"):
-            print(f"  {key:28s} {value}")
+    groups = ", ".join(f"{g.name}: {g.size}" for g in scenario.groups)
+    avoid = scenario.avoidance.upper() + (f" ({scenario.scheme} scheme)"
+                                          if scenario.avoidance == "gca" else "")
+    print(f"scenario {scenario.name}: {scenario.n_uavs} UAVs in {len(scenario.groups)} "
+          f"group(s) ({groups}), {scenario.dims}D, V = {scenario.V:g} m/s, k = {scenario.k:g}, "
+          f"avoidance {avoid}, noise sigma = {scenario.sigma:g} m, horizon {scenario.horizon:g} "
+          f"s (dt {scenario.dt:g} s)")
+    if args.runs > 1:
+        print(f"{args.runs} runs, seeds {seeds[0]}..{seeds[-1]}:")
+        for line in describe_batch(summaries):
+            print(line)
+        print(f"run 1 of {args.runs} in detail:")
+    print(f"seed {seeds[0]}:")
+    for line in describe_run(summaries[0]):
+        print(line)
+    for p in (save_path, plot_path):
+        if p is not None:
+            print(f"wrote {p}")
     return 0
-
-
-def _json_default(value: object) -> object:
-    import numpy as np
-
-    if isinstance(value, np.generic):
-        value = value.item()
-        return None if value == float("inf") else value
-    if value == float("inf"):
-        return None
-    raise TypeError(f"not JSON serialisable: {value!r}")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     from swarmstab.stability.bench import run_bench
 
-    rows = run_bench(quick=args.quick)
+    rows = run_bench(quick=args.quick, only=args.only)
     if args.json:
-        print(json.dumps([r.as_dict() for r in rows], indent=2))
+        _print_json([r.as_dict() for r in rows])
         return 0
-    print(f"{'case':22s} {'agent-steps/s':>14s} {'baseline':>12s} {'ratio':>9s}  note")
+    print(f"{'case':26s} {'ours':>12s} {'baseline':>12s} {'ratio':>9s}  unit; baseline")
     for r in rows:
-        print(f"{r.case:22s} {r.agent_steps_per_s:14.4g} {r.baseline_agent_steps_per_s:12.4g} "
-              f"{r.speedup:9.1f}  {r.baseline_note}")
+        print(f"{r.case:26s} {r.value:12.4g} {r.baseline_value:12.4g} {r.speedup:9.1f}  "
+              f"{r.unit}; {r.baseline_note}")
     return 0
 
 
-def _check_experiment_args(args: argparse.Namespace) -> Path | None:
-    """Validate ``--jobs`` and ``--out`` (a directory, created later) of validate/reproduce."""
-    if args.jobs < 1:
-        raise InputError(f"--jobs must be at least 1, got {args.jobs!r}")
+def _experiment_dir(args: argparse.Namespace) -> Path | None:
+    """Validate ``--out`` (a directory, created only once every argument is valid)."""
     if args.out is None:
         return None
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out must be a directory, got the file {args.out!r}")
-    return out
+    from swarmstab.stability.outputs import check_output_dir
+
+    return check_output_dir(args.out, "--out")
+
+
+def _print_rows(title: str, rows: list[dict], columns: Sequence[tuple[str, str]]) -> None:
+    from swarmstab.stability.describe import format_table
+
+    print(title)
+    for line in format_table(rows, columns):
+        print(line)
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-
     from swarmstab.validation import census, eigen_fit, nuav, radius
     from swarmstab.validation.runner import run_tasks
 
-    out = _check_experiment_args(args)
     single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
     if single and args.experiment != "radius":
         raise InputError("--n, --speed, --gain and --seed apply to 'validate radius' only")
-    if args.n is not None and args.n < 2:
-        raise InputError(f"--n must be at least 2, got {args.n!r}")
-    if args.seed is not None and args.seed < 0:
-        raise InputError(f"--seed must be non-negative, got {args.seed!r}")
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+    out = _experiment_dir(args)
     if single:  # one case: the named values, in 3D
         radius_tasks = [t for t in radius.tasks(
             quick=args.quick, n_values=[args.n or 5], speed=args.speed or 20.0,
             gain=args.gain or 1.0, seed=args.seed or 0) if t.kwargs["dims"] == 3]
     else:
         radius_tasks = radius.tasks(quick=args.quick)
+    modules = {"eigen": eigen_fit, "radius": radius, "census": census, "nuav": nuav}
     makers = {
         "eigen": lambda: eigen_fit.tasks(quick=args.quick),
         "radius": lambda: radius_tasks,
@@ -217,98 +279,78 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         "nuav": lambda: nuav.tasks(quick=args.quick),
     }
     names = list(makers) if args.experiment == "all" else [args.experiment]
+    tasks = {name: makers[name]() for name in names}
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
     results = {}
     for name in names:
-        rows = run_tasks(name, makers[name](), out, jobs=args.jobs,
+        rows = run_tasks(name, tasks[name], out, jobs=args.jobs,
                          progress=None if not args.quiet else False)
         if name == "eigen":
             summary = eigen_fit.observed_orders(rows)
             for r in rows:
                 r.update(summary)
             if out is not None:
-                from swarmstab.stability.outputs import write_atomic
+                from swarmstab.stability.outputs import json_ready, write_text_atomic
 
-                write_atomic(out / "eigen_orders.json", lambda p, v=summary: p.write_text(
-                    json.dumps(v, indent=1, allow_nan=False, default=_json_default)))
+                write_text_atomic(out / "eigen_orders.json",
+                                  json.dumps(json_ready(summary), indent=1, allow_nan=False))
         if out is not None and rows and not args.no_figures:
             from swarmstab.validation.figures import experiment_figures
 
             experiment_figures(name, rows, out)
         results[name] = rows
     if args.json:
-        payload = results[names[0]] if len(names) == 1 else results
-        print(json.dumps(payload, indent=1, allow_nan=False, default=_json_default))
+        _print_json(results[names[0]] if len(names) == 1 else results)
         return 0
     for name, rows in results.items():
-        print(f"== validate {name}: {len(rows)} rows" + (f" (written to {out})" if out else ""))
-        for r in rows:
-            shown = {k: v for k, v in r.items() if not isinstance(v, (list, dict))
-                     and k not in ("key", "settling_criterion")}
-            print("  " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
-                                   for k, v in shown.items()))
+        where = f", written to {out}" if out else ""
+        _print_rows(f"== validate {name}: {len(rows)} rows{where}", rows,
+                    modules[name].TEXT_COLUMNS)
+        if name == "eigen" and rows:
+            print(f"  observed order in epsilon {rows[0]['order_in_epsilon']:.3g}, in dt "
+                  f"{rows[0]['order_in_dt']:.3g}")
     return 0
 
 
-def _side_by_side(name: str, rows: list[dict]) -> str:
-    """A Markdown table of ours against the paper for table1 / table2."""
-    if name == "table1":
-        lines = ["| Z_D (m) | scheme | ours | paper | agree | fractions C / CA / GCA |",
-                 "|---|---|---|---|---|---|"]
-        for r in rows:
-            lines.append(f"| {r['z_offset']:g} | {r['scheme']} | {r['ours']} | {r['paper']} | "
-                         f"{'yes' if r['agree'] else 'no'} | {r['fraction_C']:.2f} / "
-                         f"{r['fraction_CA']:.2f} / {r['fraction_GCA']:.2f} |")
-    else:
-        lines = ["| method | sigma (m) | success fraction [95% CI] | ours | paper | agree |",
-                 "|---|---|---|---|---|---|"]
-        for r in rows:
-            lines.append(f"| {r['method']} | {r['sigma']:g} | {r['success_fraction']:.2f} "
-                         f"[{r['ci_low']:.2f}, {r['ci_high']:.2f}] | {r['ours']} | "
-                         f"{r['paper']} | {'yes' if r['agree'] else 'no'} |")
-    return "\n".join(lines) + "\n"
-
-
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-
-    from swarmstab.stability.outputs import write_atomic
+    from swarmstab.stability.outputs import json_ready, write_text_atomic
     from swarmstab.validation import reproduce
     from swarmstab.validation.reproduce_figures import curve_figures, trajectory_figures
     from swarmstab.validation.runner import run_tasks
 
-    if args.seeds is not None and args.seeds < 1:
-        raise InputError(f"--seeds must be at least 1, got {args.seeds!r}")
-    out = _check_experiment_args(args)
+    out = _experiment_dir(args)
     if out is None and args.what == "figures":
         raise InputError("reproduce figures needs --out DIR")
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
     names = list(reproduce.NAMES) if args.what == "all" else (
         [] if args.what == "figures" else [args.what])
+    tasks = {name: reproduce.tasks(name, args.quick, args.seeds) for name in names}
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
     results = {}
     for name in names:
-        results[name] = run_tasks(name, reproduce.tasks(name, args.quick, args.seeds), out,
-                                  jobs=args.jobs, progress=None if not args.quiet else False)
+        results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
+                                  progress=None if not args.quiet else False)
     claims = reproduce.claims_summary(results)
     if out is not None:
         for name in ("table1", "table2"):
             if name in results:
-                write_atomic(out / f"{name}_side_by_side.md",
-                             lambda p, n=name: p.write_text(_side_by_side(n, results[n])))
+                write_text_atomic(out / f"{name}_side_by_side.md",
+                                  reproduce.side_by_side(name, results[name]))
         if claims:
-            write_atomic(out / "claims.json", lambda p: p.write_text(
-                json.dumps(claims, indent=1, default=_json_default)))
+            write_text_atomic(out / "claims.json",
+                              json.dumps(json_ready(claims), indent=1, allow_nan=False))
         if args.what in ("figures", "all"):
             trajectory_figures(out / "figures", quick=args.quick)
         curve_figures(results, out / "figures")
     if args.json:
-        payload = results[names[0]] if len(names) == 1 else {**results, "claims": claims}
-        print(json.dumps(payload, indent=1, allow_nan=False, default=_json_default))
+        _print_json(results[names[0]] if len(names) == 1 else {**results, "claims": claims})
         return 0
     for name, rows in results.items():
         if name in ("table1", "table2"):
-            print(f"== {name}\n" + _side_by_side(name, rows))
+            print(f"== {name}\n" + reproduce.side_by_side(name, rows))
         else:
-            print(f"== {name}: {len(rows)} rows")
+            _print_rows(f"== {name}: {len(rows)} rows", rows, reproduce.TEXT_COLUMNS[name])
     for c in claims:
         print(f"claim {c['claim']}: {'holds' if c['holds'] else 'does not hold'} "
               f"(measured {c['measured']}; {c['criterion']})")
@@ -316,61 +358,85 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _parse_values(text: str) -> list[float]:
-    """``a,b,c`` or ``lo:hi:count`` (evenly spaced, count >= 2)."""
+    """``a,b,c`` or ``lo:hi:count`` (evenly spaced, count from 2 to 10000)."""
     import numpy as np
 
+    bad = f"--values must be 'a,b,c' or 'lo:hi:count' with at least one value, got {text!r}"
     try:
         if ":" in text:
             lo, hi, count = text.split(":")
-            if int(count) < 2:
+            if not 2 <= int(count) <= 10_000:
                 raise ValueError
-            return [float(v) for v in np.linspace(float(lo), float(hi), int(count))]
-        return [float(v) for v in text.split(",") if v.strip()]
+            values = [float(v) for v in np.linspace(float(lo), float(hi), int(count))]
+        else:
+            values = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
-        raise InputError(f"--values must be 'a,b,c' or 'lo:hi:count', got {text!r}") from None
+        raise InputError(bad) from None
+    if not values:
+        raise InputError(bad)
+    return values
+
+
+#: Units of the locus parameters, for the text output.
+_LOCUS_UNITS = {"V": "m/s", "V2": "m/s", "k": "m/s^2 per rad", "w_c": "", "eta_max": "m/s^2"}
 
 
 def _cmd_locus(args: argparse.Namespace) -> int:
     from swarmstab.stability.linear import eigen_locus
 
     plot_path = None
-    if args.plot:
-        from swarmstab.stability.outputs import check_writable
+    if args.plot is not None:
+        from swarmstab.stability.outputs import PLOT_FORMATS, check_output_file
 
-        plot_path = check_writable(args.plot, "--plot")
-    rows = eigen_locus(args.parameter, _parse_values(args.values), V=args.speed, k=args.gain,
+        plot_path = check_output_file(args.plot, "--plot", PLOT_FORMATS)
+    values = _parse_values(args.values)
+    rows = eigen_locus(args.parameter, values, V=args.speed, k=args.gain,
                        w_c=args.weight, eta_max=args.eta_max)
+    held = {"V": args.speed, "k": args.gain, "w_c": args.weight, "eta_max": args.eta_max}
+    held = {n: v for n, v in held.items() if n != args.parameter and v is not None}
+    if args.parameter == "V2":
+        held = {"V1": held.pop("V"), **held}
+    fixed = "held fixed: " + ", ".join(
+        f"{n} = {v:g}" + (f" {_LOCUS_UNITS.get(n, 'm/s')}" if _LOCUS_UNITS.get(n, "m/s") else "")
+        for n, v in held.items())
+    if args.eta_max is None and args.parameter != "eta_max":
+        fixed += ", no load-factor limit"
     if plot_path is not None:
         from swarmstab.stability.outputs import write_atomic
         from swarmstab.stability.plotting import plot_loci
 
-        write_atomic(plot_path, lambda tmp: plot_loci(tmp, {args.parameter: rows}))
+        write_atomic(plot_path, lambda tmp: plot_loci(tmp, {args.parameter: rows}, fixed))
     if args.json:
-        print(json.dumps([r.as_dict() for r in rows], indent=1, allow_nan=False))
+        _print_json([r.as_dict() for r in rows])
         return 0
+    unit = _LOCUS_UNITS[args.parameter]
+    print(f"eigenvalues (1/s) of the two-UAV circular equilibrium along {args.parameter}"
+          f"{f' ({unit})' if unit else ''}; {fixed}")
     for r in rows:
         if not r.exists:
             print(f"{args.parameter} = {r.value:g}: {r.reason}")
             continue
         ev = ", ".join(f"{a:.4g}{b:+.4g}j" for a, b in r.eigenvalues)
-        print(f"{args.parameter} = {r.value:g}: R0 = {r.R0:.6g} m, max Re = {r.max_real:.4g};"
-              f" {ev}")
+        print(f"{args.parameter} = {r.value:g}: R0 = {r.R0:.6g} m, max Re = {r.max_real:.4g} "
+              f"1/s; {ev}")
+    if plot_path is not None:
+        print(f"wrote {plot_path}")
     return 0
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from swarmstab.report.build import REPORT_DIR, build, check
+    from swarmstab.report.build import build, check, default_out_dir
+    from swarmstab.stability.outputs import check_output_dir
 
+    out = check_output_dir(args.out, "--out") if args.out is not None else default_out_dir()
     if args.check:
-        diffs = check(quick=args.quick)
+        diffs = check(quick=args.quick, committed_dir=out, jobs=args.jobs)
         if diffs:
-            print("report is stale; differing files: " + ", ".join(diffs), file=sys.stderr)
+            print(f"report in {out} is stale; differing files: " + ", ".join(diffs),
+                  file=sys.stderr)
             return 1
-        print("report is up to date")
+        print(f"report in {out} is up to date")
         return 0
-    out = Path(args.out) if args.out else REPORT_DIR
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out must be a directory, got the file {args.out!r}")
     for path in build(out, quick=args.quick, jobs=args.jobs):
         print(path)
     return 0
@@ -378,37 +444,48 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``swarmstab`` command."""
-    parser = _Parser(prog="swarmstab", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    from swarmstab.stability.describe import metric_help
+    from swarmstab.stability.scenario import PRESETS  # cheap: no SymPy
 
-    p = sub.add_parser("derive", help="print the derived objects (relative model ... stability)")
+    parser = _Parser(prog="swarmstab", description=DESCRIPTION,
+                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                     epilog="Run 'swarmstab COMMAND --help' for the options of a command.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
+                                metavar="COMMAND")
+    raw = argparse.RawDescriptionHelpFormatter
+
+    p = sub.add_parser("derive", help="print the derived equations, equilibrium and spectrum")
     p.add_argument("--latex", action="store_true", help="print LaTeX instead of text")
     p.set_defaults(run=_cmd_derive)
 
     p = sub.add_parser("eigen", help="equilibrium and eigenvalue/damping table at (V, k)")
-    p.add_argument("--speed", type=_positive("speed"), required=True, help="speed V (m/s)")
-    p.add_argument("--gain", type=_positive("gain"), required=True, help="pursuit gain k")
-    p.add_argument("--weight", type=_positive("weight"), default=1.0,
+    p.add_argument("--speed", type=_number("speed", "speed"), required=True,
+                   help="speed V (m/s, 0.001 to 1e4)")
+    p.add_argument("--gain", type=_number("gain", "gain"), required=True,
+                   help="pursuit gain k (m/s^2 per rad, 1e-12 to 1e4)")
+    p.add_argument("--weight", type=_number("weight", "positive_weight"), default=1.0,
                    help="cohesion rule weight w_c (effective gain w_c k; default 1)")
-    p.add_argument("--eta-max", type=_positive("eta_max"), default=None,
-                   help="horizontal load-factor limit eta_H_max (m/s^2)")
+    p.add_argument("--eta-max", type=_number("eta_max", "acceleration"), default=None,
+                   help="horizontal load-factor limit eta_H_max (m/s^2, 1e-6 to 1e6)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_cmd_eigen)
 
-    from swarmstab.stability.scenario import PRESETS  # cheap: no SymPy
-
     p = sub.add_parser(
         "simulate", help="run the nonlinear swarm simulator on a preset or a TOML scenario",
-        epilog="presets: " + ", ".join(PRESETS) + ". Keys for --set: any scenario field "
-        "(scheme, avoidance, z_offset, sigma, seed, rho, k, ...), weights.w_c, "
-        "alien_weights.w_av, groupN.size (N from 1), groups.spread (all groups).",
+        formatter_class=raw,
+        epilog="presets: " + ", ".join(PRESETS) + "\n\nkeys for --set: any scenario field "
+        "(scheme, avoidance, z_offset, sigma, seed, rho, k, dt, horizon, ...), weights.w_c,\n"
+        "alien_weights.w_av, groupN.size (N from 1), groups.spread (every group).\n\n"
+        "metrics:\n" + metric_help(),
     )
     p.add_argument("scenario", help="preset name or path of a .toml scenario")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a field")
-    p.add_argument("--runs", type=int, default=1, help="batch of runs with seeds seed, seed+1, ...")
+    p.add_argument("--runs", type=_count("--runs"), default=1,
+                   help="batch of runs with seeds seed, seed+1, ... (1 to 1e6)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="FILE", help="write trajectories and D_min/C_max curves")
-    p.add_argument("--save", metavar="FILE", help="write the trajectories (npz)")
+    p.add_argument("--plot", metavar="FILE", help="write trajectories and D_min/C_max curves "
+                   "(.png, .svg, .pdf ...)")
+    p.add_argument("--save", metavar="FILE", help="write the trajectories (.npz)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_cmd_simulate)
 
@@ -417,14 +494,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("experiment", choices=["eigen", "radius", "census", "nuav", "all"])
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows (jsonl, csv, json) to DIR")
-    p.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
+    p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
+                   help="parallel worker processes")
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-figures", action="store_true", help="rows only, no figures")
-    p.add_argument("--n", type=int, default=None, help="radius: one case with n UAVs")
-    p.add_argument("--speed", type=_positive("speed"), default=None, help="radius: speed V")
-    p.add_argument("--gain", type=_positive("gain"), default=None, help="radius: gain k")
-    p.add_argument("--seed", type=int, default=None, help="radius: seed of the initial state")
+    p.add_argument("--n", type=_count("--n", 2, 1000), default=None,
+                   help="radius: one case with n UAVs")
+    p.add_argument("--speed", type=_number("speed", "speed"), default=None,
+                   help="radius: speed V (m/s)")
+    p.add_argument("--gain", type=_number("gain", "gain"), default=None,
+                   help="radius: gain k (m/s^2 per rad)")
+    p.add_argument("--seed", type=_count("--seed", 0, 2**63 - 1), default=None,
+                   help="radius: seed of the initial state")
     p.set_defaults(run=_cmd_validate)
 
     p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
@@ -433,56 +515,95 @@ def build_parser() -> argparse.ArgumentParser:
                                     "figures", "all"])
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows, side-by-side tables and figures")
-    p.add_argument("--jobs", type=int, default=1, help="parallel worker processes")
-    p.add_argument("--seeds", type=int, default=None, help="Monte Carlo runs per cell")
+    p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
+                   help="parallel worker processes")
+    p.add_argument("--seeds", type=_count("--seeds", 1, 100_000), default=None,
+                   help="Monte Carlo runs per cell")
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_cmd_reproduce)
 
     p = sub.add_parser("report", help="build the derivation report (Markdown, HTML, figures)")
-    p.add_argument("--out", metavar="DIR", help="output directory (default: report/)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default: report/ of the "
+                   "source checkout, else ./swarmstab-report)")
     p.add_argument("--check", action="store_true",
-                   help="rebuild in a temporary directory; exit 1 if the committed report differs")
+                   help="rebuild in a temporary directory; exit 1 if the report in DIR differs")
     p.add_argument("--quick", action="store_true", help="reduced validation sizes")
-    p.add_argument("--jobs", type=int, default=1, help="parallel workers for stale results")
+    p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
+                   help="parallel workers for stale results")
     p.set_defaults(run=_cmd_report)
 
-    p = sub.add_parser("bench", help="simulator agent-steps/s against the Python-loop baseline")
-    p.add_argument("--quick", action="store_true", help="fewer steps (about 10 s)")
+    p = sub.add_parser("bench", help="simulator speed and command start-up against baselines")
+    p.add_argument("--quick", action="store_true", help="fewer steps (about a minute)")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    p.add_argument("--only", choices=["simulator", "startup"], default=None,
+                   help="measure one family of cases")
     p.set_defaults(run=_cmd_bench)
 
     p = sub.add_parser("locus", help="two-UAV eigenvalues along a parameter (V, k, w_c, V2, "
                        "eta_max)")
     p.add_argument("parameter", choices=["V", "k", "w_c", "V2", "eta_max"])
     p.add_argument("--values", required=True, help="'a,b,c' or 'lo:hi:count'")
-    p.add_argument("--speed", type=_positive("speed"), default=20.0, help="V (default 20)")
-    p.add_argument("--gain", type=_positive("gain"), default=1.0, help="k (default 1)")
-    p.add_argument("--weight", type=_positive("weight"), default=1.0, help="w_c (default 1)")
-    p.add_argument("--eta-max", type=_positive("eta_max"), default=None,
-                   help="horizontal load-factor limit")
+    p.add_argument("--speed", type=_number("speed", "speed"), default=20.0,
+                   help="V (m/s, default 20)")
+    p.add_argument("--gain", type=_number("gain", "gain"), default=1.0,
+                   help="k (m/s^2 per rad, default 1)")
+    p.add_argument("--weight", type=_number("weight", "positive_weight"), default=1.0,
+                   help="w_c (default 1)")
+    p.add_argument("--eta-max", type=_number("eta_max", "acceleration"), default=None,
+                   help="horizontal load-factor limit (m/s^2)")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
-    p.add_argument("--plot", metavar="FILE", help="write the locus figure")
+    p.add_argument("--plot", metavar="FILE", help="write the locus figure (.png, .svg ...)")
     p.set_defaults(run=_cmd_locus)
 
     p = sub.add_parser("errata", help="the paper's printed equations against the derivation")
     p.add_argument("--json", action="store_true", help="print a JSON list")
+    p.add_argument("--latex", action="store_true", help="keep the expressions as LaTeX")
     p.set_defaults(run=_cmd_errata)
     return parser
+
+
+def _quiet_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the final flush cannot fail."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``swarmstab`` console script."""
     parser = build_parser()
-    args = parser.parse_args(argv)
     try:
-        return int(args.run(args))
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a usage error (2, one line already printed)
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_USAGE
+    name = f"swarmstab {args.command}"
+    try:
+        code = int(args.run(args))
+        sys.stdout.flush()
+        return code
     except InputError as exc:
-        print(f"swarmstab {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{name}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except CheckFailedError as exc:
+        print(f"{name}: internal check failed: {exc}", file=sys.stderr)
+        return EXIT_CHECK
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_PIPE
     except KeyboardInterrupt:
-        print("swarmstab: interrupted", file=sys.stderr)
+        print(f"{name}: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        print(f"{name}: error: out of memory (see SWARMSTAB_MEMORY_LIMIT)", file=sys.stderr)
+        return EXIT_USAGE
+    except Exception as exc:
+        text = " ".join(str(exc).split())[:300]
+        print(f"{name}: internal error ({type(exc).__name__}: {text}); this is a bug, please "
+              f"report it", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

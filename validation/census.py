@@ -19,6 +19,12 @@ from swarmstab.validation.runner import Row, Task
 OUTCOMES = ("single circle", "merged circle", "several radii", "limit cycle", "unsettled")
 
 
+#: Columns of ``swarmstab validate census`` as text: (header with unit, row key).
+TEXT_COLUMNS = (("n", "n"), ("dims", "dims"), ("seeds", "seeds"), ("outcome", "outcome"),
+                ("count", "count"), ("fraction", "fraction"), ("95% CI low", "ci_low"),
+                ("95% CI high", "ci_high"))
+
+
 def wilson(successes: int, total: int, z: float = 1.96) -> tuple[float, float]:
     """95 % Wilson score interval of a binomial fraction."""
     if total == 0:

@@ -13,12 +13,18 @@ part O(epsilon) and an integration part O(dt^4); both orders are measured.
 from __future__ import annotations
 
 import numpy as np
+
 from swarmstab.stability import compiled
 from swarmstab.validation.pair import pair_relative_trajectory
 from swarmstab.validation.runner import Row, Task
 
 SAMPLE = 1.0  # s between fitted samples
 DIRECTION_SEED = 12345  # the perturbation direction (fixed, documented)
+
+
+#: Columns of ``swarmstab validate eigen`` as text: (header with unit, row key).
+TEXT_COLUMNS = (("epsilon", "epsilon"), ("dt (s)", "dt"), ("V (m/s)", "speed"), ("k", "gain"),
+                ("horizon (s)", "horizon"), ("max rel. eigenvalue error", "rel_error"))
 
 
 def fit_eigenvalues(trajectories: list[np.ndarray], sample: float) -> np.ndarray:

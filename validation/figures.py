@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.linalg import expm
+
 from swarmstab.stability import compiled
 from swarmstab.stability.linear import STATE_NAMES, eigen_locus
 from swarmstab.stability.outputs import write_atomic

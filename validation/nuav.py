@@ -22,6 +22,7 @@ experiment reports whether the two-UAV eigenvalues appear in the n-UAV spectrum.
 from __future__ import annotations
 
 import numpy as np
+
 from swarmstab.derivations import symbols as sym
 from swarmstab.derivations.nuav import derive_steady_circle
 from swarmstab.stability import compiled
@@ -30,6 +31,14 @@ from swarmstab.validation.pair import cohesion_scenario
 from swarmstab.validation.runner import Row, Task
 
 NEUTRAL = 1e-7  # |lambda| (1/s) below which an eigenvalue counts as zero
+
+
+#: Columns of ``swarmstab validate nuav`` as text: (header with unit, row key).
+TEXT_COLUMNS = (("n", "n"), ("V (m/s)", "speed"), ("k", "gain"), ("turn rate (rad/s)",
+                "turn_rate"), ("zero modes", "zero_modes"),
+                ("translation modes", "translation_modes"),
+                ("max Re, other modes (1/s)", "max_real_nonneutral"),
+                ("contains the two-UAV spectrum", "contains_two_uav_spectrum"))
 
 
 def polygon_state(n_uavs: int, radius: float) -> np.ndarray:

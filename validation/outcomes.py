@@ -18,6 +18,7 @@ be stable").
 from __future__ import annotations
 
 import numpy as np
+
 from swarmstab.stability.simulate import SimulationResult
 
 STRUCTURE_RADIUS = 300.0  # m: half the fixed sensor range of section 5 (600 m)

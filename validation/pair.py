@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from swarmstab.stability.frames import inertial_pair, relative_coordinates
 from swarmstab.stability.scenario import Group, Scenario, Weights
 from swarmstab.stability.swarm import StepContext, SwarmModel
@@ -14,10 +15,11 @@ def cohesion_scenario(n: int, V: float, k: float, dims: int = 3, w_c: float = 1.
     """``n`` UAVs, one group, cohesion only, every UAV in range of every other.
 
     No load-factor limit unless ``eta_max`` is given (then on both axes); pitch limit 85 deg.
+    ``d_min`` is irrelevant (no dispersion, cohesion over every neighbour).
     """
-    limit = 1e9 if eta_max is None else eta_max
+    limit = 1e6 if eta_max is None else eta_max  # 1e6 m/s^2: never reached, k pi ~ 3
     return Scenario(
-        name=f"cohesion-n{n}", dims=dims, V=V, k=k, rho=1e7, d_min=1e-6,
+        name=f"cohesion-n{n}", dims=dims, V=V, k=k, rho=1e7, d_min=1e-3,
         groups=(Group(name="A", size=n),), cohesion_zone="all",
         weights=Weights(w_c=w_c, w_f=0.0, w_h=0.0, w_d=0.0, w_a=0.0, w_av=0.0),
         eta_H_max=limit, eta_V_max=limit, theta_max_deg=85.0, dt=dt, horizon=horizon,

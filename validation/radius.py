@@ -23,6 +23,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
+
 from swarmstab.derivations import paper
 from swarmstab.derivations import symbols as sym
 from swarmstab.derivations.nuav import derive_steady_circle
@@ -37,6 +38,15 @@ MAX_EXTENSION = 4  # an unsettled run is continued, a horizon at a time, up to 4
 SPREAD, SPACING = 300.0, 20.0
 SETTLE_RADIUS, SETTLE_ALTITUDE, SETTLE_PITCH = 0.01, 1.0, 1e-3
 MERGE_DISTANCE = 5.0
+
+
+#: Columns of ``swarmstab validate radius`` as text: (header with unit, row key).
+TEXT_COLUMNS = (("n", "n"), ("dims", "dims"), ("V (m/s)", "speed"), ("k", "gain"),
+                ("w_c", "weight"), ("eta_max (m/s^2)", "eta_max"), ("seed", "seed"),
+                ("measured radius (m)", "measured_radius"),
+                ("derived 2V^2/(k pi w_c) (m)", "predicted_radius"),
+                ("rel. error", "rel_error"), ("paper (4.3) (m)", "paper_value"),
+                ("outcome", "outcome"))
 
 
 def predicted_radius(V: float, gain: float, weight: float, eta_max: float | None) -> float:
@@ -145,7 +155,8 @@ def tasks(quick: bool = False, n_values: list[int] | None = None, speed: float =
     (V, k), of the weight, and of a load-factor limit at n = 3 (3D; and n = 2 in 2D)."""
     horizon = horizon or (400.0 if quick else 900.0)
     ns = n_values or ([2, 3, 5] if quick else [2, 3, 5, 10, 20, 50])
-    cases = [(m, speed, gain, 1.0, None, d) for d in (2, 3) for m in ns]
+    cases: list[tuple[int, float, float, float, float | None, int]] = [
+        (m, speed, gain, 1.0, None, d) for d in (2, 3) for m in ns]
     if not quick and n_values is None:
         cases += [(3, 20.0, 2.0, 1.0, None, 3), (3, 30.0, 1.0, 1.0, None, 3),
                   (3, 20.0, 0.5, 1.0, None, 3), (3, 20.0, 1.0, 0.5, None, 3),

@@ -11,8 +11,10 @@ boundary read from H_min / V_min (600 m / 300 m).
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
+
 from swarmstab.stability.scenario import PRESETS, Scenario, Weights
 from swarmstab.stability.simulate import simulate
 from swarmstab.validation import paper_data
@@ -106,7 +108,7 @@ def sensor_range_cell(method: str, rho: float, seeds: int, horizon: float) -> li
     else:
         ok = [bool(c == 0) for c in result.collisions_between]
     lo, hi = wilson(sum(ok), seeds)
-    s = [result.summary(b) for b in range(seeds)]
+    s: list[dict[str, Any]] = [result.summary(b) for b in range(seeds)]
     return [{"method": method, "rho": rho, "success_fraction": sum(ok) / seeds, "ci_low": lo,
              "ci_high": hi, "mean_heading_deviation_deg": float(np.mean(
                  [max(x["heading_deviation_max_deg"]) for x in s])),
@@ -144,7 +146,7 @@ def tasks(name: str, quick: bool = False, seeds: int | None = None) -> list[Task
                 for m in ("GCA", "ICA") for r in rhos]
     if name == "sensitivity":
         zs = [25.0] if quick else [0.0, 25.0, 50.0]
-        variants = [dict(k=1.0), dict(k=4.0), dict(size=4), dict(size=8),
+        variants: list[dict[str, Any]] = [dict(k=1.0), dict(k=4.0), dict(size=4), dict(size=8),
                     dict(structure_radius=200.0), dict(structure_radius=450.0),
                     dict(boundary=(600.0, 300.0))]  # H_min, V_min read as the boundary
         if quick:
@@ -156,6 +158,41 @@ def tasks(name: str, quick: bool = False, seeds: int | None = None) -> list[Task
 
 
 NAMES = ("table1", "table2", "fig14", "sensor-range", "sensitivity")
+
+#: Columns of the curve experiments as text: (header with unit, row key).
+TEXT_COLUMNS = {
+    "fig14": (("w_c", "w_c"), ("w_d", "w_d"), ("w_h", "w_h"), ("flock size (m)", "flock_size"),
+              ("std (m)", "flock_size_std"), ("C_max (m)", "c_max"), ("seeds", "seeds")),
+    "sensor-range": (("method", "method"), ("rho (m)", "rho"),
+                     ("success fraction", "success_fraction"), ("95% CI low", "ci_low"),
+                     ("95% CI high", "ci_high"),
+                     ("mean max heading dev. (deg)", "mean_heading_deviation_deg"),
+                     ("seeds", "seeds")),
+    "sensitivity": (("Z_D (m)", "z_offset"), ("scheme", "scheme"), ("k", "gain"),
+                    ("group size", "group_size"), ("structure radius (m)", "structure_radius"),
+                    ("boundary_h (m)", "boundary_h"), ("ours", "ours"), ("paper", "paper"),
+                    ("fraction C", "fraction_C"), ("fraction CA", "fraction_CA"),
+                    ("fraction GCA", "fraction_GCA")),
+}
+
+
+def side_by_side(name: str, rows: list[Row]) -> str:
+    """A Markdown table of ours against the paper for ``table1`` / ``table2``."""
+    if name == "table1":
+        lines = ["| Z_D (m) | scheme | ours | paper | agree | fractions C / CA / GCA |",
+                 "|---|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| {r['z_offset']:g} | {r['scheme']} | {r['ours']} | {r['paper']} | "
+                         f"{'yes' if r['agree'] else 'no'} | {r['fraction_C']:.2f} / "
+                         f"{r['fraction_CA']:.2f} / {r['fraction_GCA']:.2f} |")
+    else:
+        lines = ["| method | sigma (m) | success fraction [95% CI] | ours | paper | agree |",
+                 "|---|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| {r['method']} | {r['sigma']:g} | {r['success_fraction']:.2f} "
+                         f"[{r['ci_low']:.2f}, {r['ci_high']:.2f}] | {r['ours']} | "
+                         f"{r['paper']} | {'yes' if r['agree'] else 'no'} |")
+    return "\n".join(lines) + "\n"
 
 
 def claims_summary(results: dict[str, list[Row]]) -> list[Row]:

@@ -8,10 +8,12 @@ as numbers (|eta_H| and the vertical acceleration at the steady circle).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+
 from swarmstab.stability.outputs import write_atomic
 from swarmstab.stability.plotting import plot_lines, plot_simulation
 from swarmstab.stability.scenario import PRESETS, Scenario
@@ -55,7 +57,7 @@ def trajectory_figures(out: Path, quick: bool = False) -> list[Path]:
             sc = replace(sc, horizon=min(sc.horizon, 60.0))
         result = simulate(sc)
         p = out / f"{name}.png"
-        write_atomic(p, lambda tmp, r=result: plot_simulation(r, tmp))
+        write_atomic(p, functools.partial(plot_simulation, result))
         paths.append(p)
     return paths
 
@@ -75,8 +77,9 @@ def curve_figures(results: dict[str, list[dict]], out: Path) -> list[Path]:
                                          np.array([r["flock_size"] for r in sel]))
         if series:
             p = out / f"fig14{label}_flock_size.png"
-            write_atomic(p, lambda tmp, s=series: plot_lines(
-                tmp, s, "w_c", "flock size (m)", "flock size against w_c"))
+            write_atomic(p, functools.partial(plot_lines, series=series, xlabel="w_c",
+                                              ylabel="flock size (m)",
+                                              title="flock size against w_c"))
             paths.append(p)
     t2 = results.get("table2", [])
     if t2:
@@ -104,7 +107,8 @@ def curve_figures(results: dict[str, list[dict]], out: Path) -> list[Path]:
                     series[method] = (np.array([r["rho"] for r in sel]),
                                       np.array([r[key] for r in sel]))
             p = out / f"{fig}.png"
-            write_atomic(p, lambda tmp, s=series, k=key: plot_lines(
-                tmp, s, "rho (m)", k.replace("_", " "), f"{k.replace('_', ' ')} against rho"))
+            label = key.replace("_", " ")
+            write_atomic(p, functools.partial(plot_lines, series=series, xlabel="rho (m)",
+                                              ylabel=label, title=f"{label} against rho"))
             paths.append(p)
     return paths

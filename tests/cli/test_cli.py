@@ -8,9 +8,9 @@ import sys
 
 import numpy as np
 import pytest
-from swarmstab.stability import compiled
-from swarmstab.cli import main
 
+from swarmstab.cli import main
+from swarmstab.stability import compiled
 from tests.spectra import assert_same_spectrum
 
 
@@ -91,13 +91,16 @@ def test_derive(capsys):
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
-        (["eigen", "--speed", "-1", "--gain", "1"], "speed must be positive, got '-1'"),
-        (["eigen", "--speed", "0", "--gain", "1"], "speed must be positive"),
+        (["eigen", "--speed", "-1", "--gain", "1"],
+         "speed must be within [0.001, 10000] m/s, got -1"),
+        (["eigen", "--speed", "0", "--gain", "1"], "speed must be within"),
         (["eigen", "--speed", "nan", "--gain", "1"], "speed must be finite"),
         (["eigen", "--speed", "20", "--gain", "inf"], "gain must be finite"),
         (["eigen", "--speed", "abc", "--gain", "1"], "speed must be a number"),
-        (["eigen", "--speed", "20", "--gain", "1", "--weight", "-2"], "weight must be positive"),
-        (["eigen", "--speed", "20", "--gain", "1", "--eta-max", "0"], "eta_max must be positive"),
+        (["eigen", "--speed", "20", "--gain", "1", "--weight", "-2"],
+         "weight must be within [1e-06, 1000]"),
+        (["eigen", "--speed", "20", "--gain", "1", "--eta-max", "0"],
+         "eta_max must be within [1e-06, 1e+06] m/s^2"),
         (["eigen", "--gain", "1"], "required"),
         (["nonsense"], "invalid choice"),
         ([], "required"),

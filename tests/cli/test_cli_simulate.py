@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from swarmstab.cli import main
 
 
@@ -40,15 +41,16 @@ def test_simulate_batch(capsys):
     ("argv", "needle"),
     [
         (["simulate", "no-such-preset"], "unknown preset"),
-        (["simulate", "gca-3d", "--set", "V=0"], "V must be positive"),
-        (["simulate", "gca-3d", "--set", "k=-1"], "k must be positive"),
-        (["simulate", "gca-3d", "--set", "rho=0"], "rho must be positive"),
+        (["simulate", "gca-3d", "--set", "V=0"], "V must be within [0.001, 10000] m/s, got 0"),
+        (["simulate", "gca-3d", "--set", "k=-1"], "k must be within [1e-12, 10000]"),
+        (["simulate", "gca-3d", "--set", "rho=0"], "rho must be within [0.001, 1e+07] m, got 0"),
         (["simulate", "gca-3d", "--set", "sigma=nan"], "sigma must be finite"),
         (["simulate", "gca-3d", "--set", "scheme=zigzag"], "scheme must be one of"),
         (["simulate", "gca-3d", "--set", "colour=red"], "unknown key 'colour'"),
         (["simulate", "ica-3d", "--set", "d1=100", "--set", "d2=200"], "ICA needs d1 > d2"),
-        (["simulate", "gca-3d", "--set", "group1.size=0"], "empty group"),
-        (["simulate", "gca-3d", "--runs", "0"], "--runs must be at least 1"),
+        (["simulate", "gca-3d", "--set", "group1.size=0"],
+         "group 'A': size must be within [1, 1e+06], got 0"),
+        (["simulate", "gca-3d", "--runs", "0"], "--runs must be within [1, 1000000], got 0"),
     ],
 )
 def test_simulate_bad_input(argv, needle):
@@ -74,9 +76,17 @@ def test_failed_plot_leaves_no_file(tmp_path):
 
 
 def test_bench_quick_json(capsys):
-    code = main(["bench", "--quick", "--json"])
+    code = main(["bench", "--quick", "--json", "--only", "simulator"])
     rows = json.loads(capsys.readouterr().out)
     assert code == 0
     assert any("batch" in r["case"] for r in rows)
     for r in rows:
-        assert r["agent_steps_per_s"] > 0 and r["baseline_agent_steps_per_s"] > 0
+        assert r["unit"] == "agent-steps/s" and r["value"] > 0 and r["baseline_value"] > 0
+
+
+@pytest.mark.slow
+def test_bench_startup_row():
+    from swarmstab.stability.bench import startup_rows
+
+    (row,) = startup_rows(quick=True, commands=(("eigen", "--speed", "20", "--gain", "1"),))
+    assert row.unit == "s" and row.value > 0 and row.baseline_value > 0

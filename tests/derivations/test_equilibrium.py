@@ -7,6 +7,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import fsolve
+
 from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
@@ -15,7 +16,6 @@ from swarmstab.derivations.equilibrium import (
 )
 from swarmstab.derivations.symbols import STATE, V1, V2, V, dpsi1, dpsi2, eta_H_max, k, k1, w_c
 from swarmstab.stability import compiled
-
 from tests import oracles
 
 

@@ -7,6 +7,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from swarmstab.derivations import avoidance, paper
 from swarmstab.derivations.errata import VERDICTS, derive_errata, erratum, turn_table_row_effects
 from swarmstab.derivations.symbols import V1, V2, R, V, k

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import sympy as sp
+
 from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
 from swarmstab.derivations.routh import positive_for
 from swarmstab.derivations.symbols import V, b, k, lam
 from swarmstab.stability import compiled
-
 from tests.spectra import assert_same_spectrum
 
 

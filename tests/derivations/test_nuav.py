@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
+
 from swarmstab.derivations.nuav import check_paper_reduction, derive_steady_circle
 from swarmstab.derivations.symbols import V, k, n
-
 from tests import oracles
 
 

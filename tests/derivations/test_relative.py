@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
+
 from swarmstab.derivations import paper
 from swarmstab.derivations.relative import (
     derive_los_rates,
@@ -26,7 +27,6 @@ from swarmstab.derivations.symbols import (
     theta2,
 )
 from swarmstab.stability import compiled
-
 from tests import oracles
 
 LOS_ARGS = (R, psi, theta, psi1, theta1, psi2, theta2, V1, V2)

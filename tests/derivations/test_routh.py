@@ -6,6 +6,7 @@ import numpy as np
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from swarmstab.derivations.routh import coefficients_of, hurwitz_minors, routh_array
 
 s = sp.Symbol("s")

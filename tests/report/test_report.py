@@ -8,7 +8,9 @@ import re
 import shutil
 
 import pytest
+
 from swarmstab.derivations.errata import derive_errata
+from swarmstab.derivations.errors import InputError
 from swarmstab.report import build as report_build
 
 
@@ -69,3 +71,25 @@ def test_check_detects_a_changed_file(built, tmp_path):
     assert report_build.check(quick=True, committed_dir=committed) == []
     (committed / "derivation.md").write_text("edited\n")
     assert report_build.check(quick=True, committed_dir=committed) == ["derivation.md"]
+
+
+def test_check_flags_stray_figures_and_wrong_kind(built, tmp_path):
+    out, _ = built
+    committed = tmp_path / "committed"
+    shutil.copytree(out, committed)
+    (committed / "figures" / "stray.svg").write_text("<svg/>")
+    assert report_build.check(quick=True, committed_dir=committed) == [
+        "figures/stray.svg (not part of the build)"]
+    with pytest.raises(InputError, match="holds a quick build"):
+        report_build.check(quick=False, committed_dir=committed)
+
+
+def test_damaged_results_cache_is_recomputed(tmp_path, monkeypatch, capsys):
+    from swarmstab.report import cache
+
+    good = cache.committed_dir() / "nuav-quick.json"
+    (tmp_path / "nuav-quick.json").write_text(good.read_text()[:50])
+    monkeypatch.setattr(cache, "writable_dir", lambda: tmp_path)
+    rows, _ = cache.load_or_compute("nuav", quick=True)
+    assert "damaged" in capsys.readouterr().err
+    assert rows  # read from the committed cache after the damaged one

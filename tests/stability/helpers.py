@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from swarmstab.stability.scenario import Group, Scenario, Weights
 from swarmstab.stability.swarm import StepContext, SwarmModel
 

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
+from swarmstab.derivations.errors import InputError
 from swarmstab.derivations.linearize import derive_linearization
 from swarmstab.derivations.symbols import V, k
 from swarmstab.stability import compiled
-from swarmstab.stability.errors import InputError
 from swarmstab.stability.linear import (
     OperatingPointError,
     eigen_locus,
@@ -16,7 +17,6 @@ from swarmstab.stability.linear import (
     relative_system,
     unequal_speed_equilibrium,
 )
-
 from tests.spectra import assert_same_spectrum
 
 
@@ -62,7 +62,7 @@ def test_loci():
     assert w.R0 == pytest.approx(eigen_locus("k", [0.5])[0].R0)
     with pytest.raises(InputError, match="parameter must be one of"):
         eigen_locus("mass", [1.0])
-    with pytest.raises(InputError, match="positive and finite"):
+    with pytest.raises(InputError, match="k value must be within"):
         eigen_locus("k", [-1.0])
 
 
@@ -76,5 +76,5 @@ def test_locus_cli(tmp_path, capsys):
     rows = json.loads(capsys.readouterr().out)
     assert [r["value"] for r in rows] == [10.0, 20.0] and (tmp_path / "l.svg").exists()
     assert main(["locus", "k", "--values", "1,-2"]) == 2
-    assert "got -2.0" in capsys.readouterr().err
+    assert "got -2" in capsys.readouterr().err
     assert main(["locus", "k", "--values", "1:2:1"]) == 2

@@ -7,15 +7,15 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from swarmstab.derivations import avoidance as sym_avoidance
 from swarmstab.stability.angles import wrap
 from swarmstab.stability.avoidance import turn_direction
 from swarmstab.stability.scenario import Weights
-
 from tests.stability.helpers import commands, one_group
 
 K = 2.0
-BIG = 1e9  # no load-factor limit in these hand-computed cases
+BIG = 1e6  # no load-factor limit in these hand-computed cases (k pi is a few m/s^2)
 
 
 def _sc(size, **w):

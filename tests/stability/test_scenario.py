@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
-from swarmstab.stability.errors import InputError
-from swarmstab.stability.scenario import PRESETS, Group, Scenario, apply_overrides, load_scenario
+
+from swarmstab.derivations.errors import InputError
+from swarmstab.stability.scenario import PRESETS, Group, Scenario
+from swarmstab.stability.scenario_io import apply_overrides, load_scenario
 
 
 def test_toml_round_trip(tmp_path):
@@ -32,17 +36,17 @@ def test_toml_from_scratch(tmp_path):
         ("dims = 3\n[[groups]\n", "malformed TOML"),
         ('base = "nope"\n', "unknown preset 'nope'"),
         ('base = "gca-3d"\nspeed = 3\n', "unknown key 'speed'"),
-        ('base = "gca-3d"\nV = -20.0\n', "V must be positive, got -20.0"),
+        ('base = "gca-3d"\nV = -20.0\n', "V must be within [0.001, 10000] m/s, got -20"),
         ('base = "gca-3d"\nscheme = "fast"\n', "scheme must be one of"),
         ('base = "ica-3d"\nd1 = 100.0\nd2 = 200.0\n', "ICA needs d1 > d2"),
-        ('[[groups]]\nname = "A"\nsize = 0\n', "empty group"),
-        ('base = "gca-3d"\n[weights]\nw_c = -1.0\n', "w_c must be non-negative"),
+        ('[[groups]]\nname = "A"\nsize = 0\n', "size must be within [1, 1e+06], got 0"),
+        ('base = "gca-3d"\n[weights]\nw_c = -1.0\n', "w_c must be within [0, 1000], got -1"),
     ],
 )
 def test_bad_toml(tmp_path, text, needle):
     path = tmp_path / "bad.toml"
     path.write_text(text)
-    with pytest.raises(InputError, match=needle):
+    with pytest.raises(InputError, match=re.escape(needle)):
         load_scenario(str(path))
 
 
@@ -58,14 +62,14 @@ def test_overrides():
 
 @pytest.mark.parametrize(
     ("item", "needle"),
-    [("k=0", "k must be positive"), ("rho=-5", "rho must be positive"),
+    [("k=0", "k must be within"), ("rho=-5", "rho must be within"),
      ("V=nan", "V must be finite"), ("scheme=x", "scheme must be one of"),
      ("avoidance=both", "avoidance must be one of"), ("nokey=1", "unknown key 'nokey'"),
      ("seed=1.5", "seed must be an integer"), ("group9.size=1", "there are 2 groups"),
-     ("dt", "expects key=value"), ("group1.size=0", "empty group")],
+     ("dt", "expects key=value"), ("group1.size=0", "size must be within [1, 1e+06], got 0")],
 )
 def test_bad_overrides(item, needle):
-    with pytest.raises(InputError, match=needle):
+    with pytest.raises(InputError, match=re.escape(needle)):
         apply_overrides(PRESETS["gca-3d"], [item])
 
 

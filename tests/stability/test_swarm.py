@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
+
 from swarmstab.derivations import agent
 from swarmstab.stability.baseline import baseline_step
 from swarmstab.stability.scenario import PRESETS, Weights
 from swarmstab.stability.simulate import simulate
 from swarmstab.stability.streams import RunStreams
 from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
-
 from tests.stability.helpers import context, one_group
 
 

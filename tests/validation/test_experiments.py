@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
 
 import numpy as np
 import pytest
+
 from swarmstab.cli import main
 from swarmstab.validation import census, eigen_fit, nuav, radius
 from swarmstab.validation.runner import Task, run_tasks
@@ -106,13 +106,11 @@ def test_validate_cli(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("argv", "needle"), [
-    (["validate", "nuav", "--jobs", "0"], "--jobs must be at least 1"),
+    (["validate", "nuav", "--jobs", "0"], "--jobs must be within [1, 512], got 0"),
     (["validate", "eigen", "--n", "3"], "apply to 'validate radius' only"),
-    (["validate", "radius", "--n", "1"], "--n must be at least 2"),
-    (["validate", "radius", "--speed", "-3"], "speed must be positive"),
+    (["validate", "radius", "--n", "1"], "--n must be within [2, 1000], got 1"),
+    (["validate", "radius", "--speed", "-3"], "speed must be within [0.001, 10000] m/s, got -3"),
 ])
 def test_validate_bad_input(argv, needle, capsys):
-    with pytest.raises(SystemExit) if "speed" in needle else contextlib.nullcontext():
-        code = main(argv)
-        assert code == 2
+    assert main(argv) == 2
     assert needle in capsys.readouterr().err

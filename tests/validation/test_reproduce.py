@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+
 from swarmstab.cli import main
 from swarmstab.validation import paper_data, reproduce
 from swarmstab.validation.outcomes import STRUCTURE_RADIUS, table1_outcome, table2_success
@@ -85,8 +86,8 @@ def test_reproduce_cli_table1_json(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("argv", "needle"), [
-    (["reproduce", "table1", "--seeds", "0"], "--seeds must be at least 1"),
-    (["reproduce", "table2", "--jobs", "0"], "--jobs must be at least 1"),
+    (["reproduce", "table1", "--seeds", "0"], "--seeds must be within [1, 100000], got 0"),
+    (["reproduce", "table2", "--jobs", "0"], "--jobs must be within [1, 512], got 0"),
     (["reproduce", "figures"], "needs --out"),
 ])
 def test_reproduce_bad_input(argv, needle, capsys):
