@@ -1,15 +1,23 @@
-"""``swarmstab bench``: agent-steps per second of the simulator against the loop baseline.
+"""``swarmstab bench``: the simulator's speed per backend, and the commands' start-up time.
 
-Cases: one swarm of N = 10, 100, 1000, 10000 UAVs, and a batch of 1000 runs of N = 20. The
-default mode is measured (RK4, rules at every stage). The baseline is
-:func:`swarmstab.stability.baseline.baseline_step`, timed on the same states in the same process;
-for large cases it is timed on a subset of runs (batch) or extrapolated from a subset of UAVs
-(its cost per UAV is linear in N), which the ``baseline_note`` of each row states.
+Simulator cases: one swarm of N = 10, 100, 1000, 1e4 and 1e5 UAVs, and a batch of 1000 runs of
+N = 20, in the faithful mode (RK4, rules at every stage) and in the ``sampled`` mode. Each case
+gets one row per backend, all timed in the same run on the same states and random draws: the
+compiled kernel, the NumPy reference, and the Python-loop baseline
+(:func:`swarmstab.stability.baseline.baseline_step`). What is timed is the step: the backend's
+``advance`` over a number of steps (tracking included), not the initial draw or the frame
+metrics. The baseline is timed on a subset of runs (batch) or of UAVs (its cost per UAV is
+linear in N), as each row's ``baseline_note`` says. Every figure is the best of three.
 
-Every figure is the best of three timings, for ours and for the baseline alike.
+Start-up cases: the wall time of a fresh process for the closed-form commands with a warm
+derivation store (against the same command deriving afresh), and of a short compiled
+simulation with a cold and with a warm numba cache (against the NumPy backend).
 
 Density: the swarm cases place N UAVs uniformly in a square sized for about 12 neighbours
 within the sensor range, so the neighbour search, not an all-to-all sensing, is measured.
+
+:func:`flops_per_agent_step` writes down the floating-point operations of one agent-step of
+the faithful mode (the README compares it with the machine's peak).
 """
 
 from __future__ import annotations
@@ -25,22 +33,27 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from swarmstab.derivations.errors import CheckFailedError
+from swarmstab.stability.backends import make_backend, numba_available
 from swarmstab.stability.baseline import baseline_commands, baseline_step
+from swarmstab.stability.bench_cases import CASES, SWARM_SIZES
+from swarmstab.stability.metrics import CollisionTracker
 from swarmstab.stability.scenario import Group, Scenario, Weights
-from swarmstab.stability.streams import RunStreams
-from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
+from swarmstab.stability.simulate import initial_states, step_draws
+from swarmstab.stability.swarm import SwarmModel, layout_of
 
 NEIGHBOURS = 12.0
+REPEATS = 3  # every timing is the best of REPEATS (the machine is shared: noise is one-sided)
 
 
 @dataclass(frozen=True)
 class BenchRow:
-    """One benchmark case: ours and the baseline's figure, both measured in this run, and
-    their ratio (``speedup`` > 1: ours is faster).
+    """One benchmark figure: ours and the baseline's, both measured in this run, and their
+    ratio (``speedup`` > 1: ours is faster).
 
-    ``unit`` is ``agent-steps/s`` for the simulator cases (higher is better) and ``s`` for the
-    start-up cases (wall time of one command, lower is better; ``speedup`` is then
-    baseline time / our time).
+    ``unit`` is ``agent-steps/s`` for the simulator cases (higher is better; the baseline is
+    the Python loop, and ``ratio_to_numpy`` compares with the NumPy backend of the same case)
+    and ``s`` for the start-up cases (wall time, lower is better; ``speedup`` is baseline time
+    over our time).
     """
 
     case: str
@@ -53,6 +66,7 @@ class BenchRow:
     speedup: float
     unit: str
     baseline_note: str
+    ratio_to_numpy: float | None = None
 
     def as_dict(self) -> dict[str, object]:
         """Plain mapping for JSON output."""
@@ -73,113 +87,148 @@ def bench_scenario(n: int) -> Scenario:
     return Scenario(name=f"bench-{n}", dims=3, groups=groups, rho=rho, d_min=60.0,
                     avoidance="gca" if len(groups) > 1 else "none",
                     weights=Weights(w_c=0.4, w_f=0.1, w_h=0.7, w_d=0.5, w_a=0.1),
-                    dt=0.1, horizon=1.0)
+                    dt=0.1, horizon=100.0)
 
 
-def _prepare(sc: Scenario, runs: int) -> tuple[SwarmModel, np.ndarray, RunStreams]:
-    m = SwarmModel(sc, runs)
-    streams = RunStreams(list(range(runs)), m.N)
-    if sc.groups[0].min_spacing == 0.0 and m.N > 50:  # uniform fill without rejection cost
-        runs_X: list[np.ndarray] = []
-        for g in streams.init:
-            P = []
-            for grp in sc.groups:
-                u = g.uniform(-1, 1, (grp.size, 3)) * grp.spread
-                u[:, 2] *= 0.05
-                P.append(np.column_stack([u[:, 0] + grp.x, u[:, 1] + grp.y, u[:, 2],
-                                          np.radians(grp.heading_deg)
-                                          + g.uniform(-0.5, 0.5, grp.size),
-                                          np.zeros(grp.size)]))
-            runs_X.append(np.concatenate(P))
-        X = np.concatenate(runs_X)
+def batch_scenario(sampled: bool = False) -> Scenario:
+    """The batch case: groups of 10 spread over 400 m (every UAV senses every other)."""
+    base = bench_scenario(20)
+    return replace(base, groups=tuple(replace(g, spread=400.0) for g in base.groups),
+                   integrator="sampled" if sampled else "rk4")
+
+
+def flops_per_agent_step(neighbours: float) -> dict[str, float]:
+    """Floating-point operations of one agent-step of the faithful mode, counted on the
+    kernel's source (:mod:`swarmstab.stability.kernel`) with ``neighbours`` candidates.
+
+    Per rule evaluation: each candidate costs 3 subtractions, 3 multiplications, 2 additions,
+    a square root and a comparison (10), and on average 8 more for the sums it enters (own,
+    close, alignment, nearest); the rules cost about 10 two-argument arc tangents, 6 hypot and
+    1 sincos (counted as 20 flops each, the length of their polynomial kernels) plus about 100
+    arithmetic operations. Per step: 4 evaluations, the kinematics (2 sincos + 6) and the RK4
+    update (5 components x 8).
+    """
+    per_eval = neighbours * 18.0 + 17 * 20.0 + 100.0
+    per_step = 4 * per_eval + (2 * 20.0 + 6) + 5 * 8
+    return {"per_evaluation": per_eval, "per_agent_step": per_step}
+
+
+def _draws(sc: Scenario, runs: int, steps: int) -> tuple[np.ndarray, np.ndarray | None,
+                                                        np.ndarray]:
+    seeds = list(range(runs))
+    n = layout_of(sc).n
+    if n > 50:  # uniform fill without the rejection sampler's cost
+        rng = np.random.default_rng(0)
+        rows = []
+        for g in sc.groups:
+            u = rng.uniform(-1, 1, (g.size, 3)) * g.spread
+            u[:, 2] *= 0.05
+            rows.append(np.column_stack([u[:, 0] + g.x, u[:, 1] + g.y, u[:, 2],
+                                         np.radians(g.heading_deg)
+                                         + rng.uniform(-0.5, 0.5, g.size), np.zeros(g.size)]))
+        X0 = np.concatenate(rows)
+        X0 = np.tile(X0, (runs, 1))
     else:
-        X = np.concatenate([initial_state(sc, g) for g in streams.init])
-    return m, X, streams
+        X0 = initial_states(sc, seeds, n, None)
+    noise, keys = step_draws(sc, seeds, n, 0, steps)
+    return X0, noise, keys
 
 
-REPEATS = 3  # every timing is the best of REPEATS (the machine is shared: noise is one-sided)
-
-
-def _time_ours(m: SwarmModel, X: np.ndarray, streams: RunStreams, steps: int) -> float:
-    keys = streams.follow_keys().reshape(m.M)
-    noise = np.zeros((m.M, 3))
+def _time_backend(name: str, sc: Scenario, runs: int, X0: np.ndarray, noise, keys) -> float:
+    """Best of :data:`REPEATS` seconds of one backend's ``advance`` over ``len(keys)`` steps."""
+    group = np.tile(layout_of(sc).group, runs)
+    warm = make_backend(name, sc, X0, runs, CollisionTracker(runs, layout_of(sc).n,
+                                                             sc.collision_radius, group))
+    warm.advance(0, None if noise is None else noise[:1], keys[:1])  # compile / caches
     best = np.inf
     for _ in range(REPEATS):
-        Y = X.copy()
-        m._pairs_cache = (-1, None)
+        engine = make_backend(name, sc, X0, runs, CollisionTracker(
+            runs, layout_of(sc).n, sc.collision_radius, group))
         start = time.perf_counter()
-        for s in range(steps):
-            pairs = m.pairs_for_step(Y, noise, s)
-            ctx = StepContext(pairs, noise, keys, Y[:, 3], Y[:, 4])
-            Y = m.step(Y, ctx)
+        engine.advance(0, noise, keys)
         best = min(best, time.perf_counter() - start)
     return best
 
 
-def _time_baseline(m: SwarmModel, X: np.ndarray, streams: RunStreams, n_runs: int | None,
-                   n_uavs: int | None) -> tuple[float, int]:
+def _time_baseline(sc: Scenario, runs: int, X0: np.ndarray, keys: np.ndarray,
+                   n_runs: int | None, n_uavs: int | None) -> tuple[float, int]:
     """Seconds of baseline work and the agent-steps it covered, timed on a subset.
 
     ``n_runs`` times whole RK4 steps of the first runs; ``n_uavs`` times the four rule
     evaluations of an RK4 step for the first UAVs of run 0 (the kinematics are negligible).
     """
-    keys = streams.follow_keys().reshape(m.M)
+    m = SwarmModel(sc, runs)
     noise = np.zeros((m.M, 3))
-    pairs = m.pairs_for_step(X, noise)
-    ctx = StepContext(pairs, noise, keys, X[:, 3], X[:, 4])
+    ctx = m.context(X0, 0, noise, keys[0], X0[:, 3], X0[:, 4])
     best = np.inf
+    agents = 0
     for _ in range(REPEATS):
         start = time.perf_counter()
         if n_uavs is None:
-            runs = range(n_runs if n_runs is not None else m.B)
-            baseline_step(m, X, ctx, runs)
-            agents = len(runs) * m.N
+            chosen = range(n_runs if n_runs is not None else m.B)
+            baseline_step(m, X0, ctx, chosen)
+            agents = len(chosen) * m.N
         else:
             for _ in range(4):
-                baseline_commands(m, X, ctx, 0, range(n_uavs))
+                baseline_commands(m, X0, ctx, 0, range(n_uavs))
             agents = n_uavs
         best = min(best, time.perf_counter() - start)
     return best, agents
 
 
-def run_bench(quick: bool = False, only: str | None = None) -> list[BenchRow]:
-    """Measure every case; ``quick`` uses fewer steps and smaller baseline samples; ``only``
-    is ``simulator`` or ``startup`` to measure one family."""
-    if only == "startup":
-        return startup_rows(quick)
-    rows = []
-    sizes = (10, 100, 1000, 10000)
-    for n in sizes:
-        sc = bench_scenario(n)
-        m, X, streams = _prepare(sc, 1)
-        steps = (3 if quick else 10) if n >= 1000 else (10 if quick else 40)
-        _time_ours(m, X, streams, 1)  # warm-up (caches, allocations)
-        t = _time_ours(m, X, streams, steps)
-        ours = n * steps / t
-        if n <= 100:
-            tb, agents = _time_baseline(m, X, streams, None, None)
-            note = "full step"
-        else:
-            sample = 10 if quick else 30
-            tb, agents = _time_baseline(m, X, streams, None, sample)
-            note = f"{sample} of {n} UAVs timed (cost per UAV is linear in N)"
-        base = agents / tb
-        rows.append(BenchRow(f"swarm N={n}", "numpy", n, 1, steps, ours, base, ours / base,
-                             "agent-steps/s", note))
-    sc = replace(bench_scenario(20), groups=tuple(replace(g, spread=400.0)
-                                                  for g in bench_scenario(20).groups))
-    runs = 1000
-    m, X, streams = _prepare(sc, runs)
-    steps = 3 if quick else 10
-    _time_ours(m, X, streams, 1)
-    t = _time_ours(m, X, streams, steps)
-    ours = runs * m.N * steps / t
-    sample = 3 if quick else 10
-    tb, agents = _time_baseline(m, X, streams, sample, None)
+def _case_rows(case: str, sc: Scenario, runs: int, steps: int, sample_runs: int | None,
+               sample_uavs: int | None, backends: tuple[str, ...]) -> list[BenchRow]:
+    n = layout_of(sc).n
+    X0, noise, keys = _draws(sc, runs, steps)
+    tb, agents = _time_baseline(sc, runs, X0, keys, sample_runs, sample_uavs)
     base = agents / tb
-    rows.append(BenchRow(f"batch {runs} x N=20", "numpy", m.N, runs, steps, ours, base,
-                         ours / base, "agent-steps/s", f"{sample} of {runs} runs timed"))
-    if only is None:
+    note = ("full step" if sample_runs is None and sample_uavs is None else
+            f"{sample_runs} of {runs} runs timed" if sample_runs is not None else
+            f"{sample_uavs} of {n} UAVs timed (cost per UAV is linear in N)")
+    rows, speed = [], {}
+    for name in backends:
+        t = _time_backend(name, sc, runs, X0, noise, keys)
+        speed[name] = runs * n * steps / t
+    for name in backends:
+        rows.append(BenchRow(case, name, n, runs, steps, speed[name], base, speed[name] / base,
+                             "agent-steps/s", note,
+                             speed[name] / speed["numpy"] if "numpy" in speed else None))
+    rows.append(BenchRow(case, "baseline", n, runs, 1, base, base, 1.0, "agent-steps/s",
+                         "the Python-loop baseline itself: " + note,
+                         base / speed["numpy"] if "numpy" in speed else None))
+    return rows
+
+
+def simulator_rows(quick: bool = False, cases: tuple[str, ...] = CASES) -> list[BenchRow]:
+    """The simulator cases named in ``cases``, one row per backend and one for the
+    baseline."""
+    backends = ("compiled", "numpy") if numba_available() else ("numpy",)
+    rows: list[BenchRow] = []
+    for n in SWARM_SIZES:
+        if f"swarm N={n}" not in cases:
+            continue
+        steps = (2 if quick else 5) if n >= 10_000 else (10 if quick else 40)
+        sample = 10 if quick else 30
+        rows += _case_rows(f"swarm N={n}", bench_scenario(n), 1, steps, None,
+                           None if n <= 100 else sample, backends)
+    for sampled in (False, True):
+        case = "batch 1000 x N=20" + (" sampled" if sampled else "")
+        if case not in cases:
+            continue
+        steps = 3 if quick else 10
+        rows += _case_rows(case, batch_scenario(sampled), 1000, steps, 3 if quick else 10,
+                           None, backends)
+    return rows
+
+
+def run_bench(quick: bool = False, only: str | None = None,
+              cases: tuple[str, ...] | None = None) -> list[BenchRow]:
+    """Measure every case; ``quick`` uses fewer steps and smaller baseline samples; ``only``
+    is ``simulator`` or ``startup`` to measure one family; ``cases`` names simulator cases."""
+    rows: list[BenchRow] = []
+    if only in (None, "simulator"):
+        rows += simulator_rows(quick, CASES if cases is None else cases)
+    if only in (None, "startup"):
         rows += startup_rows(quick)
     return rows
 
@@ -188,6 +237,8 @@ def run_bench(quick: bool = False, only: str | None = None) -> list[BenchRow]:
 #: eigen < 1.5 s, errata and locus < 3 s).
 STARTUP_COMMANDS = (("eigen", "--speed", "20", "--gain", "1"), ("errata",),
                     ("locus", "V", "--values", "5:60:12"), ("derive",))
+#: A short compiled simulation (its target with a warm numba cache: < 2 s).
+SIMULATE_COMMAND = ("simulate", "gca-3d", "--set", "horizon=2", "--quiet", "--backend")
 
 
 def _wall(argv: tuple[str, ...], env: dict[str, str]) -> float:
@@ -202,19 +253,37 @@ def _wall(argv: tuple[str, ...], env: dict[str, str]) -> float:
     return elapsed
 
 
-def startup_rows(quick: bool = False, commands: tuple[tuple[str, ...], ...] = STARTUP_COMMANDS
-                 ) -> list[BenchRow]:
+def startup_rows(quick: bool = False, commands: tuple[tuple[str, ...], ...] = STARTUP_COMMANDS,
+                 simulate: bool = True) -> list[BenchRow]:
     """Wall time of each closed-form command in a fresh process with a warm derivation store,
-    against the same command deriving everything afresh (``SWARMSTAB_NO_CACHE=1``)."""
+    against the same command deriving everything afresh (``SWARMSTAB_NO_CACHE=1``); and of a
+    short compiled simulation with a cold and a warm numba cache, against the NumPy backend."""
     rows = []
-    with tempfile.TemporaryDirectory() as store:
+    repeats = 1 if quick else REPEATS
+    with tempfile.TemporaryDirectory() as store, tempfile.TemporaryDirectory() as jit:
         env = {**os.environ, "SWARMSTAB_CACHE_DIR": store}
         env.pop("SWARMSTAB_NO_CACHE", None)
         cold = {**env, "SWARMSTAB_NO_CACHE": "1"}
         for argv in commands:
             _wall(argv, env)  # fills the store
             warm = min(_wall(argv, env) for _ in range(REPEATS))
-            base = min(_wall(argv, cold) for _ in range(1 if quick else REPEATS))
+            base = min(_wall(argv, cold) for _ in range(repeats))
             rows.append(BenchRow(f"startup: {argv[0]}", "store", 0, 1, 1, warm, base,
                                  base / warm, "s", "the same command deriving afresh"))
+        if simulate and numba_available():
+            numpy_s = min(_wall((*SIMULATE_COMMAND, "numpy"), env) for _ in range(repeats))
+            jit_env = {**env, "NUMBA_CACHE_DIR": jit}
+            first = _wall((*SIMULATE_COMMAND, "compiled"), jit_env)
+            warm = min(_wall((*SIMULATE_COMMAND, "compiled"), jit_env) for _ in range(REPEATS))
+            rows.append(BenchRow("startup: simulate, cold numba cache", "compiled", 12, 1, 20,
+                                 first, numpy_s, numpy_s / first, "s",
+                                 "the same command on the NumPy backend (includes the JIT "
+                                 "compilation of the serial kernel)"))
+            rows.append(BenchRow("startup: simulate, warm numba cache", "compiled", 12, 1, 20,
+                                 warm, numpy_s, numpy_s / warm, "s",
+                                 "the same command on the NumPy backend"))
     return rows
+
+
+__all__ = ["BenchRow", "batch_scenario", "bench_scenario", "flops_per_agent_step",
+           "run_bench", "simulator_rows", "startup_rows"]

@@ -42,6 +42,36 @@ def agent_kinematics() -> Callable[..., list[np.ndarray]]:
     return sp.lambdify((psi, theta, V_, eta_H, eta_V), expr, modules="numpy", cse=True)
 
 
+KERNEL_KINEMATICS_HEADER = '''\
+"""The agent kinematics (1)-(5) for the compiled kernel: GENERATED, do not edit.
+
+Written by ``swarmstab.stability.compiled.kinematics_module_source()`` from the derived agent
+model (``sympy.lambdify`` of :func:`swarmstab.derivations.agent.kinematics`, math module,
+common subexpressions shared); the tests check that this file is what the generator writes
+now. Regenerate with ``python -m swarmstab.stability.compiled``.
+"""
+
+from math import cos, sin
+
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+'''
+
+
+def kinematics_module_source() -> str:
+    """Source of :mod:`swarmstab.stability.kernel_kinematics`: the lambdified agent model
+    (1)-(5) as a numba function ``agent_rates(psi, theta, V, eta_H, eta_V) -> 5-tuple``."""
+    import inspect
+
+    psi, theta, V_, eta_H, eta_V = sp.symbols("psi theta V eta_H eta_V", real=True)
+    expr = tuple(agent.kinematics(psi, theta, V_, eta_H, eta_V))
+    fn = sp.lambdify((psi, theta, V_, eta_H, eta_V), expr, modules="math", cse=True)
+    body = inspect.getsource(fn).replace("def _lambdifygenerated(", "def agent_rates(")
+    return KERNEL_KINEMATICS_HEADER + body
+
+
 @lru_cache(maxsize=1)
 def relative_rhs() -> ArrayFn:
     """``f(state, params) -> rates`` of the derived two-UAV relative model (6 states)."""
@@ -95,3 +125,11 @@ def load_limited_eigenvalues() -> Callable[..., np.ndarray]:
     eig = list(derive_load_limited_linearization().eigenvalues)
     fn = sp.lambdify((V, k, eta_H_max, dphi), eig, modules="numpy", cse=True)
     return lambda *a: np.asarray(fn(*(complex(x) for x in a)), dtype=complex)
+
+
+if __name__ == "__main__":  # regenerate the kernel's kinematics module
+    from pathlib import Path
+
+    target = Path(__file__).with_name("kernel_kinematics.py")
+    target.write_text(kinematics_module_source())
+    print(f"wrote {target}")

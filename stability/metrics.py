@@ -78,14 +78,18 @@ def frame_metrics(states: np.ndarray, group: np.ndarray, n_groups: int,
 
 
 class CollisionTracker:
-    """Per-step collision bookkeeping from the true pair distances of each step.
+    """Per-step collision bookkeeping of a batch, fed by any backend.
 
-    A collision event is a pair entering the collision radius; events are split into pairs of
-    the same group and pairs of different groups.
+    Each step a backend reports the per-run minimum pair distance (all pairs, and pairs of
+    different groups) and the *contacts*: keys ``I * M + J`` (flat UAV indices, ``I < J``) of
+    the pairs closer than the collision radius. A collision event is a pair entering the
+    radius; events are split into pairs of the same group and pairs of different groups.
     """
 
-    def __init__(self, runs: int, n: int, radius: float) -> None:
+    def __init__(self, runs: int, n: int, radius: float, group: np.ndarray) -> None:
         self.runs, self.n, self.radius = runs, n, radius
+        self.size = runs * n
+        self.group = np.asarray(group)  # (M,) group index of each flat UAV
         self.events_within = np.zeros(runs, dtype=np.int64)
         self.events_between = np.zeros(runs, dtype=np.int64)
         self.ever: np.ndarray = np.zeros(0, dtype=np.int64)
@@ -93,25 +97,40 @@ class CollisionTracker:
         self.min_separation = np.full(runs, np.inf)
         self.min_between = np.full(runs, np.inf)
 
+    def record_minima(self, min_sep: np.ndarray, min_between: np.ndarray) -> None:
+        """Merge per-run minima of one or more steps."""
+        np.minimum(self.min_separation, min_sep, out=self.min_separation)
+        np.minimum(self.min_between, min_between, out=self.min_between)
+
+    def record_contacts(self, keys: np.ndarray) -> None:
+        """One step's contacts (sorted unique keys ``I * M + J``, ``I < J``)."""
+        fresh = keys[~np.isin(keys, self._current, assume_unique=True)]
+        if len(fresh):
+            I = fresh // self.size
+            J = fresh % self.size
+            same = self.group[I] == self.group[J]
+            run = I // self.n
+            np.add.at(self.events_within, run[same], 1)
+            np.add.at(self.events_between, run[~same], 1)
+            self.ever = np.union1d(self.ever, fresh)
+        self._current = keys
+
     def update(self, I: np.ndarray, J: np.ndarray, dist: np.ndarray, same: np.ndarray) -> None:
-        """Record one step; ``I -> J`` are flat directed pairs with true distances ``dist``."""
+        """Record one step from directed pairs ``I -> J`` with true distances ``dist`` that
+        include every pair of the batch (all pairs, or every pair within the collision radius
+        and the exact minima)."""
+        min_sep = np.full(self.runs, np.inf)
+        min_between = np.full(self.runs, np.inf)
         if len(dist):
-            np.minimum.at(self.min_separation, I // self.n, dist)
-            np.minimum.at(self.min_between, I[~same] // self.n, dist[~same])
+            np.minimum.at(min_sep, I // self.n, dist)
+            np.minimum.at(min_between, I[~same] // self.n, dist[~same])
+        self.record_minima(min_sep, min_between)
         hit = (dist < self.radius) & (I < J)
-        size = self.runs * self.n
-        keys = I[hit] * size + J[hit]
-        fresh = ~np.isin(keys, self._current)
-        run = I[hit][fresh] // self.n
-        np.add.at(self.events_within, run[same[hit][fresh]], 1)
-        np.add.at(self.events_between, run[~same[hit][fresh]], 1)
-        self._current = np.unique(keys)
-        self.ever = np.union1d(self.ever, self._current)
+        self.record_contacts(np.unique(I[hit] * self.size + J[hit]))
 
     def pairs_per_run(self) -> tuple[np.ndarray, ...]:
         """Pairs ``(i, j)`` (indices within the run, ``i < j``) ever in collision, per run."""
-        size = self.runs * self.n
-        I, J = self.ever // size, self.ever % size
+        I, J = self.ever // self.size, self.ever % self.size
         run = I // self.n
         return tuple(np.column_stack([I[run == b] - b * self.n, J[run == b] - b * self.n])
                      for b in range(self.runs))
@@ -125,5 +144,23 @@ class CollisionTracker:
         """Fraction of each run's pairs never in collision."""
         if pairs_per_run == 0:
             return np.ones(self.runs)
-        collided = np.bincount(self.ever // (self.runs * self.n) // self.n, minlength=self.runs)
+        collided = np.bincount(self.ever // self.size // self.n, minlength=self.runs)
         return 1.0 - collided / pairs_per_run
+
+
+def exact_minima(P: np.ndarray, group: np.ndarray) -> tuple[float, float]:
+    """All-pairs minimum distance and minimum between groups of one run's positions
+    ``(N, 3)``, by k-d tree queries (the fallback of a search that saw no close pair)."""
+    n = len(P)
+    if n < 2:
+        return np.inf, np.inf
+    dd, _ = cKDTree(P).query(P, k=2)
+    sep = float(dd[:, 1].min())
+    between = np.inf
+    for g in np.unique(group):
+        m = group == g
+        if m.all():
+            break
+        d, _ = cKDTree(P[~m]).query(P[m], k=1)
+        between = min(between, float(d.min()))
+    return sep, between

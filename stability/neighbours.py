@@ -68,17 +68,23 @@ def all_pairs(runs: int, n: int) -> PairList:
     return PairList(I, J)
 
 
-def kdtree_pairs(positions: np.ndarray, cutoff: float) -> PairList:
-    """Pairs closer than ``cutoff`` for positions of shape ``(B, N, 3)``, one tree per run."""
+def kdtree_pairs(positions: np.ndarray, cutoff: float | np.ndarray) -> PairList:
+    """Pairs closer than ``cutoff`` (one value, or one per run) for positions of shape
+    ``(B, N, 3)``, one tree per run, sorted by ``(I, J)``: the order of :func:`all_pairs`, so
+    that every sum over neighbours adds in the same order whatever the search."""
     runs, n, _ = positions.shape
+    cut = np.broadcast_to(np.asarray(cutoff, float), (runs,))
     Is, Js = [], []
     for b in range(runs):
         tree = cKDTree(positions[b])
-        undirected = tree.query_pairs(cutoff, output_type="ndarray")
+        undirected = tree.query_pairs(float(cut[b]), output_type="ndarray")
         if len(undirected) == 0:
             continue
-        Is.append(np.concatenate([undirected[:, 0], undirected[:, 1]]) + b * n)
-        Js.append(np.concatenate([undirected[:, 1], undirected[:, 0]]) + b * n)
+        i = np.concatenate([undirected[:, 0], undirected[:, 1]])
+        j = np.concatenate([undirected[:, 1], undirected[:, 0]])
+        order = np.lexsort((j, i))
+        Is.append(i[order] + b * n)
+        Js.append(j[order] + b * n)
     if not Is:
         empty = np.zeros(0, dtype=np.int64)
         return PairList(empty, empty)

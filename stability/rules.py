@@ -3,10 +3,16 @@
 Every function works on flat arrays over the ``M = B * N`` UAVs of a batch and on the
 perceived directed pairs of :class:`Perception`; sums over neighbours are ``np.bincount``
 segment sums, so the cost is linear in the number of pairs.
+
+:data:`RULES` is the one table of the rules: name, weight field, equations and the function
+that turns a :class:`Neighbourhood` into required angles. The simulator, the weight vectors of
+both backends and the baseline read it; adding a rule touches this table, its function, its
+oracle in :mod:`swarmstab.stability.baseline`, the compiled kernel and its test.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -174,3 +180,84 @@ def alignment(p: Perception, psi: np.ndarray, theta: np.ndarray) -> RuleTargets:
     active = count > 0
     mean_theta = np.divide(t, count, out=np.zeros(p.size), where=active)
     return RuleTargets(circular_mean(s, c, psi), mean_theta, active)
+
+
+@dataclass(frozen=True)
+class Neighbourhood:
+    """What the rules of one evaluation see, shared by all of them.
+
+    ``own`` holds the own-group pairs within rho; ``own_sum``/``own_n`` their offset sums and
+    counts, ``close_sum``/``close_n`` those closer than the dispersion distance, ``to_home`` the
+    offset to the homing source (all component-first ``(3, M)``); ``psi``/``theta`` the UAVs'
+    angles; ``keys``/``labels`` the following rule's draw; ``cohesion_zone`` the scenario's.
+    """
+
+    own: Perception
+    own_sum: np.ndarray
+    own_n: np.ndarray
+    close_sum: np.ndarray
+    close_n: np.ndarray
+    to_home: np.ndarray
+    psi: np.ndarray
+    theta: np.ndarray
+    keys: np.ndarray
+    labels: np.ndarray
+    cohesion_zone: str
+
+
+def cohesion_targets(n: Neighbourhood) -> RuleTargets:
+    """(12)-(13): pursue the centroid of the neighbours (beyond d_min, or all of them)."""
+    if n.cohesion_zone == "all":
+        return toward(as_mean(n.own_sum, n.own_n), n.own_n > 0)
+    count = n.own_n - n.close_n
+    return toward(as_mean(n.own_sum - n.close_sum, count), count > 0)
+
+
+def following_targets(n: Neighbourhood) -> RuleTargets:
+    """(14)-(19): the nearest and a random neighbour."""
+    return following(n.own, nearest_pair(n.own), random_pair(n.own, n.keys, n.labels), n.psi)
+
+
+def homing_targets(n: Neighbourhood) -> RuleTargets:
+    """(20)-(21): pursue the homing source."""
+    return toward(n.to_home, np.ones(n.psi.shape, dtype=bool))
+
+
+def dispersion_targets(n: Neighbourhood) -> RuleTargets:
+    """(22)-(23): away from the centroid of the neighbours inside d_min."""
+    return away(as_mean(n.close_sum, n.close_n), n.close_n > 0)
+
+
+def alignment_targets(n: Neighbourhood) -> RuleTargets:
+    """(24)-(25): the neighbours' mean heading and pitch."""
+    return alignment(n.own, n.psi, n.theta)
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One rule of the superposition (10)-(11)."""
+
+    name: str
+    weight: str
+    equations: str
+    targets: Callable[[Neighbourhood], RuleTargets]
+
+
+#: The rules in the order of the superposition (and of every weight vector).
+RULES: tuple[Rule, ...] = (
+    Rule("cohesion", "w_c", "(12)-(13)", cohesion_targets),
+    Rule("following", "w_f", "(14)-(19)", following_targets),
+    Rule("homing", "w_h", "(20)-(21)", homing_targets),
+    Rule("dispersion", "w_d", "(22)-(23)", dispersion_targets),
+    Rule("alignment", "w_a", "(24)-(25)", alignment_targets),
+)
+#: Weight fields in the order of a weight vector: the rules, then avoidance.
+WEIGHT_ORDER: tuple[str, ...] = (*(r.weight for r in RULES), "w_av")
+#: Index of each weight in a weight vector.
+WEIGHT_INDEX: dict[str, int] = {name: i for i, name in enumerate(WEIGHT_ORDER)}
+
+
+def weight_vector(weights: object) -> np.ndarray:
+    """The weights of a :class:`~swarmstab.stability.scenario.Weights` in
+    :data:`WEIGHT_ORDER`."""
+    return np.array([float(getattr(weights, name)) for name in WEIGHT_ORDER])

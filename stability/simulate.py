@@ -9,13 +9,14 @@ from typing import Any
 import numpy as np
 
 from swarmstab.derivations.errors import InputError
+from swarmstab.stability.angles import wrap
 from swarmstab.stability.budget import check_memory, estimate_memory
 from swarmstab.stability.checks import check_integer
 from swarmstab.stability.metrics import CollisionTracker, frame_metrics
-from swarmstab.stability.neighbours import count_pairs
+from swarmstab.stability.neighbours import count_pairs, uses_kdtree
 from swarmstab.stability.scenario import Scenario
-from swarmstab.stability.streams import RunStreams
-from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
+from swarmstab.stability.streams import follow_keys, initial_generators, position_noise
+from swarmstab.stability.swarm import initial_state, layout_of
 
 Progress = Callable[[int, int], None]
 
@@ -43,6 +44,8 @@ class SimulationResult:
     collision_pairs
         Per run, the pairs ``(i, j)`` (UAV indices, ``i < j``) ever within the collision
         radius.
+    backend
+        The backend that integrated it (``numpy`` or ``compiled``).
     """
 
     scenario: Scenario
@@ -58,6 +61,7 @@ class SimulationResult:
     collisions_between: np.ndarray
     safety: np.ndarray
     collision_pairs: tuple[np.ndarray, ...]
+    backend: str = "numpy"
 
     def collided_uavs(self, run: int = 0) -> dict[str, object]:
         """UAVs that came within the collision radius, from the pairs ever in collision.
@@ -139,79 +143,116 @@ class SimulationResult:
         }
 
 
+def initial_states(scenario: Scenario, seeds: Sequence[int], n_uavs: int,
+                   X0: np.ndarray | None) -> np.ndarray:
+    """Flat initial states ``(B * N, 5)``: drawn from each seed's generator, or ``X0`` given as
+    ``(N, 5)`` (every run) or ``(B, N, 5)``, checked for shape and finiteness."""
+    B = len(seeds)
+    if X0 is None:
+        return np.concatenate([initial_state(scenario, g) for g in initial_generators(seeds)])
+    X = np.asarray(X0, dtype=float)
+    if X.shape == (n_uavs, 5):
+        X = np.broadcast_to(X, (B, n_uavs, 5))
+    if X.shape != (B, n_uavs, 5):
+        raise InputError(f"X0 must have shape ({n_uavs}, 5) or ({B}, {n_uavs}, 5), got "
+                         f"{X.shape}")
+    if not np.all(np.isfinite(X)):
+        raise InputError("X0 must be finite")
+    X = X.reshape(B * n_uavs, 5).copy()
+    X[:, 3] = wrap(X[:, 3])
+    return X
+
+
+def step_draws(scenario: Scenario, seeds: Sequence[int], n_uavs: int, step0: int,
+                count: int) -> tuple[np.ndarray | None, np.ndarray]:
+    """Noise ``(count, M, 3)`` (``None`` without noise) and following keys ``(count, M)`` of
+    steps ``step0 .. step0 + count - 1`` from the counter-based streams."""
+    M = len(seeds) * n_uavs
+    keys = np.empty((count, M), dtype=np.uint64)
+    cache: dict[int, np.ndarray] = {}
+    noise = None if scenario.sigma == 0 else np.empty((count, M, 3))
+    for k in range(count):
+        s = step0 + k
+        epoch = int(np.floor(s * scenario.dt / scenario.redraw_interval + 1e-9))
+        if epoch not in cache:
+            cache[epoch] = follow_keys(seeds, epoch, n_uavs).reshape(M)
+        keys[k] = cache[epoch]
+        if noise is not None:
+            eps = position_noise(seeds, s, n_uavs).reshape(M, 3) * scenario.sigma
+            if scenario.dims == 2:
+                eps[:, 2] = 0.0
+            noise[k] = eps
+    return noise, keys
+
+
 def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
-             progress: Progress | None = None, record: bool = True) -> SimulationResult:
+             progress: Progress | None = None, record: bool = True,
+             X0: np.ndarray | None = None, backend: str = "auto") -> SimulationResult:
     """Integrate ``scenario`` for each seed (default: the scenario's own seed) as one batch.
 
-    The same seed gives the same bytes whether run alone or inside a batch.
+    The one driver loop of the simulator: it draws the per-step random numbers, lets the
+    backend (``numpy``, ``compiled`` or ``auto``: compiled when numba imports) advance the
+    batch from one recorded frame to the next, and collects frames and collision data. The
+    same seed gives the same bytes whether run alone or inside a batch, whatever the
+    neighbour search; both backends agree to rounding.
+
+    Parameters
+    ----------
+    X0
+        Initial states ``(N, 5)`` for every run or ``(B, N, 5)``; default: drawn from the
+        scenario's recipe with each seed.
+    record
+        Keep every ``record_every``-th frame (else only the first and last).
     """
     seeds = tuple(int(s) for s in (seeds if seeds is not None else [scenario.seed]))
     if not seeds:
         raise InputError("simulate needs at least one seed")
     for s in seeds:
         check_integer("seed", s, "seed")
-    model = SwarmModel(scenario, len(seeds))
-    n_frames = (scenario.steps // scenario.record_every + 2) if record else 2
-    what = f"simulating {scenario.name} ({len(seeds)} runs of {model.N} UAVs)"
-    if not model.kdtree:
-        check_memory(estimate_memory(model.B, model.N, n_frames, model.B * model.N
-                                     * (model.N - 1)), what)
-    else:
-        check_memory(estimate_memory(model.B, model.N, n_frames, 0), what)
-    streams = RunStreams(list(seeds), model.N)
-    X = np.concatenate([initial_state(scenario, g) for g in streams.init])
-    if model.kdtree:  # the pair count of a large swarm is known once it is placed
-        check_memory(estimate_memory(model.B, model.N, n_frames, 1.5 * count_pairs(
-            X[:, :3].reshape(model.B, model.N, 3), scenario.rho)), what)
-    tracker = CollisionTracker(model.B, model.N, scenario.collision_radius)
-    steps, dt = scenario.steps, scenario.dt
+    from swarmstab.stability.backends import make_backend, resolve_backend
+
+    name = resolve_backend(backend)
+    layout = layout_of(scenario)
+    B, N = len(seeds), layout.n
+    kdtree = uses_kdtree(N, scenario.neighbour_search, scenario.dense_limit)
+    steps, every = scenario.steps, scenario.record_every
+    n_frames = (steps // every + 2) if record else 2
+    what = f"simulating {scenario.name} ({B} runs of {N} UAVs)"
+    check_memory(estimate_memory(B, N, n_frames, 0 if kdtree else B * N * (N - 1)), what)
+    X = initial_states(scenario, seeds, N, X0)
+    if kdtree:  # the pair count of a large swarm is known once it is placed
+        check_memory(estimate_memory(B, N, n_frames, 1.5 * count_pairs(
+            X[:, :3].reshape(B, N, 3), scenario.rho)), what)
+    group = np.tile(layout.group, B)
+    tracker = CollisionTracker(B, N, scenario.collision_radius, group)
+    engine = make_backend(name, scenario, X, B, tracker)
     frames, times = [X.copy()], [0.0]
-    keys = np.zeros(model.M, dtype=np.uint64)
-    epoch = -1
-    psi_ref, theta_ref = X[:, 3].copy(), X[:, 4].copy()
-    engaged = np.zeros(model.M, dtype=bool)
-    zero_noise = np.zeros((model.M, 3))
-    for s in range(steps):
-        t = s * dt
-        if scenario.sigma > 0:
-            noise = streams.noise().reshape(model.M, 3) * scenario.sigma
-            if scenario.dims == 2:
-                noise[:, 2] = 0.0
-        else:
-            noise = zero_noise
-        e = int(np.floor(t / scenario.redraw_interval + 1e-9))
-        if e != epoch:
-            keys, epoch = streams.follow_keys().reshape(model.M), e
-        pairs = model.pairs_for_step(X, noise, s)
-        I, J = pairs.I, pairs.J
-        D = X[J, :3] - X[I, :3]
-        tracker.update(I, J, np.sqrt(np.einsum("ij,ij->i", D, D)), pairs.same)
-        psi_ref = np.where(engaged, psi_ref, X[:, 3])
-        theta_ref = np.where(engaged, theta_ref, X[:, 4])
-        ctx = StepContext(pairs, noise, keys, psi_ref, theta_ref)
-        X = model.step(X, ctx)
-        engaged = ctx.diagnostics["alien"]
-        if record and ((s + 1) % scenario.record_every == 0 or s + 1 == steps):
-            frames.append(X.copy())
-            times.append((s + 1) * dt)
+    done = 0
+    while done < steps:
+        count = min(every, steps - done)
+        noise, keys = step_draws(scenario, seeds, N, done, count)
+        engine.advance(done, noise, keys)
+        done += count
+        if record or done == steps:
+            frames.append(engine.X.copy())
+            times.append(done * scenario.dt)
         if progress is not None:
-            progress(s + 1, steps)
-    states = np.stack([f.reshape(model.B, model.N, 5) for f in frames], axis=1)
-    lay = model.layout
-    series = frame_metrics(states, lay.group, lay.n_groups, lay.course)
-    n_pairs = model.N * (model.N - 1) // 2
+            progress(done, steps)
+    states = np.stack([f.reshape(B, N, 5) for f in frames], axis=1)
+    series = frame_metrics(states, layout.group, layout.n_groups, layout.course)
     return SimulationResult(
         scenario=scenario,
         seeds=seeds,
         times=np.array(times),
         states=states,
-        group=lay.group,
+        group=layout.group,
         series=series,
         min_separation=tracker.min_separation,
         min_separation_between=tracker.min_between,
         collisions=tracker.events,
         collisions_within=tracker.events_within,
         collisions_between=tracker.events_between,
-        safety=tracker.safety(n_pairs),
+        safety=tracker.safety(N * (N - 1) // 2),
         collision_pairs=tracker.pairs_per_run(),
+        backend=name,
     )

@@ -21,6 +21,7 @@ from swarmstab.derivations.errors import InputError
 from swarmstab.stability import compiled
 from swarmstab.stability.angles import wrap
 from swarmstab.stability.avoidance import avoidance_command
+from swarmstab.stability.integrate import rk4_step
 from swarmstab.stability.neighbours import (
     PairList,
     SplitPairs,
@@ -30,21 +31,16 @@ from swarmstab.stability.neighbours import (
     uses_kdtree,
 )
 from swarmstab.stability.rules import (
+    RULES,
+    WEIGHT_INDEX,
+    Neighbourhood,
     Perception,
-    RuleTargets,
-    alignment,
     as_mean,
-    away,
-    following,
     mean_offset,
-    nearest_pair,
     offset_sums,
-    random_pair,
-    toward,
+    weight_vector,
 )
 from swarmstab.stability.scenario import Scenario, Weights
-
-RULES = ("w_c", "w_f", "w_h", "w_d", "w_a")
 
 
 @dataclass(frozen=True)
@@ -139,7 +135,10 @@ def initial_state(sc: Scenario, rng: np.random.Generator) -> np.ndarray:
 
 @dataclass
 class StepContext:
-    """Inputs held over one step: pairs, perceived-position noise, following keys, memory."""
+    """Inputs held over one step: pairs, perceived-position noise, following keys, memory.
+
+    Build it with :meth:`SwarmModel.context` (the one place that does).
+    """
 
     pairs: SplitPairs
     noise: np.ndarray  # (M, 3)
@@ -152,12 +151,8 @@ class StepContext:
         self.noise_t = np.ascontiguousarray(self.noise.T)  # (3, M), for the pair gathers
 
 
-def _weights_array(w: Weights) -> np.ndarray:
-    return np.array([w.w_c, w.w_f, w.w_h, w.w_d, w.w_a, w.w_av])
-
-
 class SwarmModel:
-    """Closed-loop rates of a batch of ``B`` runs of one scenario.
+    """Closed-loop rates of a batch of ``B`` runs of one scenario (the NumPy reference).
 
     ``PAIR_REUSE`` is the number of steps a k-d tree pair list is reused without noise.
 
@@ -182,15 +177,9 @@ class SwarmModel:
         self.home = np.ascontiguousarray(np.tile(self.layout.home, (runs, 1)).T)  # (3, M)
         self.vertical = scenario.dims == 3
         self.theta_max = np.radians(scenario.theta_max_deg)
-        self.w_nominal = _weights_array(scenario.weights)
-        alien = scenario.alien_weights
-        if scenario.avoidance == "ica":
-            alien = Weights(**{**alien.__dict__, "w_c": scenario.ica_w_c})
-        self.w_alien = _weights_array(alien)
+        self.w_nominal, self.w_alien = weight_vectors(scenario)
         #: rules with a non-zero weight in either set (the others are not evaluated)
-        self.rule_used = (self.w_nominal[:5] > 0) | (self.w_alien[:5] > 0)
-        if scenario.avoidance == "gca" and scenario.scheme == "cohesion-enhancement":
-            self.rule_used[0] |= scenario.w_c_boost > 0
+        self.rule_used = rules_in_use(scenario, self.w_nominal, self.w_alien)
         self._pairs_cache: tuple[int, SplitPairs | None] = (-1, None)
         self._dense_pairs: SplitPairs | None = None
         self._kinematics = compiled.agent_kinematics()
@@ -198,12 +187,13 @@ class SwarmModel:
 
     # --- neighbour pairs -----------------------------------------------------------------
     def pairs_for_step(self, X: np.ndarray, noise: np.ndarray, step: int = 0) -> SplitPairs:
-        """Pairs that can come within sensing range during the coming step.
+        """Pairs that can come within sensing range during the coming step, sorted by
+        ``(I, J)`` (so sums over neighbours run in the same order whatever the search).
 
         With a k-d tree the list is a Verlet list: built with a skin that covers
         :attr:`PAIR_REUSE` steps (a pair's distance changes by at most ``2 V dt`` a step) and
         reused for them while there is no position noise; with noise it is rebuilt every step
-        and the skin also covers ``|noise_J| <= sqrt(3) max |noise component|``.
+        and the skin also covers the largest perceived offset ``|noise_J|`` of the run.
         """
         if not self.kdtree:
             if self._dense_pairs is None:
@@ -213,12 +203,18 @@ class SwarmModel:
         built, cached = self._pairs_cache
         if cached is not None and 0 <= step - built < reuse:
             return cached
-        skin = 2.0 * self.sc.V * self.sc.dt * reuse
-        skin += np.sqrt(3.0) * float(np.max(np.abs(noise), initial=0.0))
+        skin = np.full(self.B, 2.0 * self.sc.V * self.sc.dt * reuse)
+        if self.sc.sigma > 0:
+            skin += np.linalg.norm(noise, axis=1).reshape(self.B, self.N).max(axis=1)
         found = kdtree_pairs(X[:, :3].reshape(self.B, self.N, 3), self.sc.rho + skin + 1e-9)
         pairs = split_by_group(found, self.group)
         self._pairs_cache = (step, pairs)
         return pairs
+
+    def context(self, X: np.ndarray, step: int, noise: np.ndarray, keys: np.ndarray,
+                psi_ref: np.ndarray, theta_ref: np.ndarray) -> StepContext:
+        """The inputs held over step ``step`` (the one place a :class:`StepContext` is made)."""
+        return StepContext(self.pairs_for_step(X, noise, step), noise, keys, psi_ref, theta_ref)
 
     # --- the rates ------------------------------------------------------------------------
     def _perceive(self, P: np.ndarray, seen: np.ndarray, pairs: PairList) -> Perception:
@@ -253,31 +249,19 @@ class SwarmModel:
             boundary_h=sc.boundary_h, boundary_v=sc.boundary_v, theta_max=self.theta_max,
             vertical=self.vertical,
         )
-        on_any = self.rule_used
         # neighbours inside d_min (dispersion) and beyond it (cohesion's default zone)
         close_sum, close_n = offset_sums(own, own.dist < av.d_min[own.I])
-        targets: list[tuple[int, RuleTargets]] = []
-        if on_any[0]:
-            if sc.cohesion_zone == "all":
-                coh_off, coh_n = own_off, own_n
-            else:
-                coh_n = own_n - close_n
-                coh_off = as_mean(own_sum - close_sum, coh_n)
-            targets.append((0, toward(coh_off, coh_n > 0)))
-        if on_any[1]:
-            pick = random_pair(own, ctx.keys, self.label)
-            targets.append((1, following(own, nearest_pair(own), pick, psi)))
-        if on_any[2]:
-            targets.append((2, toward(self.home - P, np.ones(self.M, dtype=bool))))
-        if on_any[3]:
-            targets.append((3, away(as_mean(close_sum, close_n), close_n > 0)))
-        if on_any[4]:
-            targets.append((4, alignment(own, psi, theta)))
+        hood = Neighbourhood(own, own_sum, own_n, close_sum, close_n, self.home - P, psi,
+                             theta, ctx.keys, self.label, sc.cohesion_zone)
         W = np.where(av.alien, self.w_alien[:, None], self.w_nominal[:, None])  # (6, M)
-        W[0] = np.where(av.boost, sc.w_c_boost, W[0])
-        dpsi = W[5] * av.w_av * wrap(av.psi - psi)
-        dtheta = W[5] * av.w_av * (av.theta - theta)
-        for r, tg in targets:
+        W[WEIGHT_INDEX["w_c"]] = np.where(av.boost, sc.w_c_boost, W[WEIGHT_INDEX["w_c"]])
+        w_av = W[WEIGHT_INDEX["w_av"]]
+        dpsi = w_av * av.w_av * wrap(av.psi - psi)
+        dtheta = w_av * av.w_av * (av.theta - theta)
+        for r, rule in enumerate(RULES):
+            if not self.rule_used[r]:
+                continue
+            tg = rule.targets(hood)
             on = W[r] * tg.active
             dpsi += on * wrap(tg.psi - psi)
             dtheta += on * (np.clip(tg.theta, -self.theta_max, self.theta_max) - theta)
@@ -301,20 +285,40 @@ class SwarmModel:
         return self.kinematics(X, *self.commands(X, ctx))
 
     def step(self, X: np.ndarray, ctx: StepContext) -> np.ndarray:
-        """One RK4 step of length ``dt`` (rules at every stage, or held in ``sampled``)."""
-        dt = self.sc.dt
+        """One RK4 step of length ``dt`` (rules at every stage, or held in ``sampled``);
+        ``ctx.diagnostics`` keeps the step-start evaluation."""
         if self.sc.integrator == "sampled":
             eta = self.commands(X, ctx)
             f: Callable[[np.ndarray], np.ndarray] = lambda Y: self.kinematics(Y, *eta)  # noqa: E731
+            Y = rk4_step(f, X, self.sc.dt)
         else:
-            f = lambda Y: self.rates(Y, ctx)  # noqa: E731
-        k1 = f(X)
-        diagnostics = ctx.diagnostics
-        k2 = f(X + 0.5 * dt * k1)
-        k3 = f(X + 0.5 * dt * k2)
-        k4 = f(X + dt * k3)
-        ctx.diagnostics = diagnostics  # the step-start evaluation
-        Y = X + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            start: dict[str, np.ndarray] = {}
+
+            def f(Y: np.ndarray) -> np.ndarray:
+                out = self.rates(Y, ctx)
+                if not start:
+                    start.update(ctx.diagnostics)
+                return out
+
+            Y = rk4_step(f, X, self.sc.dt)
+            ctx.diagnostics = start
         Y[:, 3] = wrap(Y[:, 3])
         Y[:, 4] = np.clip(Y[:, 4], -self.theta_max, self.theta_max)
         return Y
+
+
+def weight_vectors(sc: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """Nominal and "alien detected" weight vectors (:data:`WEIGHT_ORDER`); ICA replaces the
+    alien cohesion weight by ``ica_w_c`` (section 3.2)."""
+    alien = sc.alien_weights
+    if sc.avoidance == "ica":
+        alien = Weights(**{**alien.__dict__, "w_c": sc.ica_w_c})
+    return weight_vector(sc.weights), weight_vector(alien)
+
+
+def rules_in_use(sc: Scenario, w_nominal: np.ndarray, w_alien: np.ndarray) -> np.ndarray:
+    """Per rule of :data:`RULES`: whether any weight set gives it a non-zero weight."""
+    used = (w_nominal[:len(RULES)] > 0) | (w_alien[:len(RULES)] > 0)
+    if sc.avoidance == "gca" and sc.scheme == "cohesion-enhancement":
+        used[WEIGHT_INDEX["w_c"]] |= sc.w_c_boost > 0
+    return used

@@ -182,7 +182,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         raise InputError(f"seed + runs - 1 must be below 2^63, got seed {scenario.seed}")
     seeds = [scenario.seed + r for r in range(args.runs)]
     bar = ProgressBar(f"simulate {scenario.name}", enabled=None if not args.quiet else False)
-    result = simulate(scenario, seeds=seeds, progress=bar)
+    result = simulate(scenario, seeds=seeds, progress=bar, backend=args.backend)
     summaries = [result.summary(r) for r in range(args.runs)]
     outputs = OutputSet()
     if save_path is not None:
@@ -229,7 +229,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from swarmstab.stability.bench import run_bench
 
-    rows = run_bench(quick=args.quick, only=args.only)
+    rows = run_bench(quick=args.quick, only=args.only,
+                     cases=tuple(args.case) if args.case else None)
     if args.json:
         _print_json([r.as_dict() for r in rows])
         return 0
@@ -261,6 +262,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     from swarmstab.validation import census, eigen_fit, nuav, radius
     from swarmstab.validation.runner import run_tasks
 
+    _use_backend(args)
     single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
     if single and args.experiment != "radius":
         raise InputError("--n, --speed, --gain and --seed apply to 'validate radius' only")
@@ -319,6 +321,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from swarmstab.validation.reproduce_figures import curve_figures, trajectory_figures
     from swarmstab.validation.runner import run_tasks
 
+    _use_backend(args)
     out = _experiment_dir(args)
     if out is None and args.what == "figures":
         raise InputError("reproduce figures needs --out DIR")
@@ -442,6 +445,21 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _backend_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--backend", choices=["auto", "compiled", "numpy"], default="auto",
+                   help="simulator backend: compiled (numba), numpy (the reference), or auto "
+                   "(compiled when numba imports)")
+
+
+def _use_backend(args: argparse.Namespace) -> str:
+    """Resolve ``--backend`` and export it for the worker processes of a sweep."""
+    from swarmstab.stability.backends import ENV, resolve_backend
+
+    name = resolve_backend(args.backend)
+    os.environ[ENV] = name
+    return name
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``swarmstab`` command."""
     from swarmstab.stability.describe import metric_help
@@ -487,6 +505,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "(.png, .svg, .pdf ...)")
     p.add_argument("--save", metavar="FILE", help="write the trajectories (.npz)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _backend_option(p)
     p.set_defaults(run=_cmd_simulate)
 
     p = sub.add_parser("validate", help="hold the derivation against the nonlinear simulator",
@@ -507,6 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="radius: gain k (m/s^2 per rad)")
     p.add_argument("--seed", type=_count("--seed", 0, 2**63 - 1), default=None,
                    help="radius: seed of the initial state")
+    _backend_option(p)
     p.set_defaults(run=_cmd_validate)
 
     p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
@@ -521,6 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Monte Carlo runs per cell")
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _backend_option(p)
     p.set_defaults(run=_cmd_reproduce)
 
     p = sub.add_parser("report", help="build the derivation report (Markdown, HTML, figures)")
@@ -538,6 +559,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
     p.add_argument("--only", choices=["simulator", "startup"], default=None,
                    help="measure one family of cases")
+    from swarmstab.stability.bench_cases import CASES
+
+    p.add_argument("--case", action="append", choices=CASES, metavar="CASE",
+                   help="a simulator case to measure (repeatable): " + ", ".join(CASES))
     p.set_defaults(run=_cmd_bench)
 
     p = sub.add_parser("locus", help="two-UAV eigenvalues along a parameter (V, k, w_c, V2, "

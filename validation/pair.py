@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from swarmstab.stability.frames import inertial_pair, relative_coordinates
 from swarmstab.stability.scenario import Group, Scenario, Weights
-from swarmstab.stability.swarm import StepContext, SwarmModel
+from swarmstab.stability.simulate import simulate
 
 
 def cohesion_scenario(n: int, V: float, k: float, dims: int = 3, w_c: float = 1.0,
@@ -26,21 +28,13 @@ def cohesion_scenario(n: int, V: float, k: float, dims: int = 3, w_c: float = 1.
     )
 
 
-def integrate(sc: Scenario, X0: np.ndarray, sample_every: int) -> tuple[np.ndarray, np.ndarray]:
+def integrate(sc: Scenario, X0: np.ndarray, sample_every: int,
+              backend: str = "auto") -> tuple[np.ndarray, np.ndarray]:
     """Integrate one run of ``sc`` from the inertial states ``X0`` (N, 5) with the simulator's
-    RK4 step; return sample times and states ``(T, N, 5)``."""
-    m = SwarmModel(sc, 1)
-    X = np.asarray(X0, float).copy()
-    noise = np.zeros((m.M, 3))
-    keys = np.zeros(m.M, dtype=np.uint64)
-    out, times = [X.copy()], [0.0]
-    for s in range(sc.steps):
-        ctx = StepContext(m.pairs_for_step(X, noise, s), noise, keys, X[:, 3], X[:, 4])
-        X = m.step(X, ctx)
-        if (s + 1) % sample_every == 0:
-            out.append(X.copy())
-            times.append((s + 1) * sc.dt)
-    return np.array(times), np.array(out)
+    driver; return the sample times and states ``(T, N, 5)`` every ``sample_every`` steps."""
+    result = simulate(replace(sc, record_every=sample_every), seeds=[sc.seed], X0=X0,
+                      backend=backend)
+    return result.times, result.states[0]
 
 
 def pair_relative_trajectory(x0: np.ndarray, V: float, k: float, dt: float, horizon: float,

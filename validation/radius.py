@@ -28,7 +28,7 @@ from swarmstab.derivations import paper
 from swarmstab.derivations import symbols as sym
 from swarmstab.derivations.nuav import derive_steady_circle
 from swarmstab.stability.scenario import Group
-from swarmstab.stability.streams import RunStreams
+from swarmstab.stability.streams import initial_generators
 from swarmstab.stability.swarm import initial_state
 from swarmstab.validation.pair import cohesion_scenario, integrate
 from swarmstab.validation.runner import Row, Task
@@ -106,7 +106,7 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
                            horizon=horizon)
     sc = replace(sc, groups=(Group(name="A", size=n_uavs, spread=SPREAD, min_spacing=SPACING,
                                    heading_spread_deg=180.0),))
-    X0 = initial_state(sc, RunStreams([seed], n_uavs).init[0])
+    X0 = initial_state(sc, initial_generators([seed])[0])
     t, S = integrate(sc, X0, sample_every=10)
     total = horizon
     window = S[t >= (1 - WINDOW) * horizon]

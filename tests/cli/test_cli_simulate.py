@@ -76,10 +76,12 @@ def test_failed_plot_leaves_no_file(tmp_path):
 
 
 def test_bench_quick_json(capsys):
-    code = main(["bench", "--quick", "--json", "--only", "simulator"])
+    code = main(["bench", "--quick", "--json", "--only", "simulator", "--case", "swarm N=10",
+                 "--case", "swarm N=100"])
     rows = json.loads(capsys.readouterr().out)
     assert code == 0
-    assert any("batch" in r["case"] for r in rows)
+    assert {r["case"] for r in rows} == {"swarm N=10", "swarm N=100"}
+    assert {r["backend"] for r in rows} == {"compiled", "numpy", "baseline"}
     for r in rows:
         assert r["unit"] == "agent-steps/s" and r["value"] > 0 and r["baseline_value"] > 0
 
@@ -88,5 +90,6 @@ def test_bench_quick_json(capsys):
 def test_bench_startup_row():
     from swarmstab.stability.bench import startup_rows
 
-    (row,) = startup_rows(quick=True, commands=(("eigen", "--speed", "20", "--gain", "1"),))
+    (row,) = startup_rows(quick=True, commands=(("eigen", "--speed", "20", "--gain", "1"),),
+                          simulate=False)
     assert row.unit == "s" and row.value > 0 and row.baseline_value > 0

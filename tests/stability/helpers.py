@@ -19,7 +19,7 @@ def context(m: SwarmModel, X: np.ndarray, keys: np.ndarray | None = None,
             noise: np.ndarray | None = None) -> StepContext:
     noise = np.zeros((m.M, 3)) if noise is None else noise
     keys = np.arange(m.M, dtype=np.uint64) * np.uint64(7919) if keys is None else keys
-    return StepContext(m.pairs_for_step(X, noise), noise, keys, X[:, 3].copy(), X[:, 4].copy())
+    return m.context(X, 0, noise, keys, X[:, 3].copy(), X[:, 4].copy())
 
 
 def commands(sc: Scenario, X: np.ndarray, home: np.ndarray | None = None):

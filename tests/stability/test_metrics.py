@@ -25,7 +25,7 @@ def test_frame_metrics_of_a_known_configuration():
 
 
 def test_collision_events_and_safety():
-    t = CollisionTracker(runs=1, n=3, radius=10.0)
+    t = CollisionTracker(runs=1, n=3, radius=10.0, group=np.zeros(3, dtype=int))
     I, J = np.array([0, 1, 0, 2, 1, 2]), np.array([1, 0, 2, 0, 2, 1])
     same = np.ones(6, dtype=bool)
     for d01 in (20.0, 5.0, 4.0, 30.0, 3.0):  # pair (0, 1) enters the radius twice
@@ -33,3 +33,15 @@ def test_collision_events_and_safety():
     assert t.events_within[0] == 2 and t.events_between[0] == 0
     assert t.min_separation[0] == 3.0
     assert np.isclose(t.safety(3)[0], 2 / 3)
+
+
+def test_contacts_split_by_group_and_run():
+    """Keys I*M + J of two runs of three UAVs (groups 0, 0, 1): a between-group pair of run 1
+    enters once, a within-group pair of run 0 enters, leaves and enters again."""
+    t = CollisionTracker(runs=2, n=3, radius=10.0, group=np.array([0, 0, 1, 0, 0, 1]))
+    M = 6
+    within0, between1 = 0 * M + 1, 4 * M + 5
+    for keys in ([within0], [within0, between1], [between1], [within0, between1]):
+        t.record_contacts(np.array(keys, dtype=np.int64))
+    assert list(t.events_within) == [2, 0] and list(t.events_between) == [0, 1]
+    assert [p.tolist() for p in t.pairs_per_run()] == [[[0, 1]], [[1, 2]]]

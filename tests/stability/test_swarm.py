@@ -14,8 +14,8 @@ from swarmstab.derivations import agent
 from swarmstab.stability.baseline import baseline_step
 from swarmstab.stability.scenario import PRESETS, Weights
 from swarmstab.stability.simulate import simulate
-from swarmstab.stability.streams import RunStreams
-from swarmstab.stability.swarm import StepContext, SwarmModel, initial_state
+from swarmstab.stability.streams import follow_keys, initial_generators, position_noise
+from swarmstab.stability.swarm import SwarmModel, initial_state
 from tests.stability.helpers import context, one_group
 
 
@@ -34,8 +34,7 @@ def test_kinematics_match_the_symbolic_agent_model(rng):
 
 
 def _two_group_state(sc, seed=3):
-    streams = RunStreams([seed], sum(g.size for g in sc.groups))
-    return initial_state(sc, streams.init[0])
+    return initial_state(sc, initial_generators([seed])[0])
 
 
 def _close_pair_scenario(**kw):
@@ -51,11 +50,10 @@ def test_vectorised_step_equals_the_python_loop_implementation(extra):
     """Second implementation: one RK4 step of the loop baseline, same inputs (rtol 1e-12)."""
     sc = _close_pair_scenario(**extra)
     m = SwarmModel(sc, 2)
-    streams = RunStreams([5, 6], m.N)
-    X = np.concatenate([initial_state(sc, g) for g in streams.init])
-    noise = streams.noise().reshape(m.M, 3) * sc.sigma
-    ctx = StepContext(m.pairs_for_step(X, noise), noise, streams.follow_keys().reshape(m.M),
-                      X[:, 3] + 0.2, X[:, 4])
+    X = np.concatenate([initial_state(sc, g) for g in initial_generators([5, 6])])
+    noise = position_noise([5, 6], 0, m.N).reshape(m.M, 3) * sc.sigma
+    ctx = m.context(X, 0, noise, follow_keys([5, 6], 0, m.N).reshape(m.M), X[:, 3] + 0.2,
+                    X[:, 4])
     np.testing.assert_allclose(m.step(X, ctx), baseline_step(m, X, ctx), rtol=1e-12,
                                atol=1e-12)
 
@@ -115,11 +113,35 @@ def test_same_seed_same_bytes_whatever_the_batch():
     assert simulate(sc, seeds=[8]).states.tobytes() != alone.states.tobytes()
 
 
-def test_kdtree_and_all_pairs_agree():
-    sc = replace(PRESETS["gca-3d"], horizon=20.0)
-    a = simulate(replace(sc, neighbour_search="all-pairs"))
-    b = simulate(replace(sc, neighbour_search="kdtree"))
-    np.testing.assert_allclose(a.states, b.states, rtol=0, atol=1e-8)
+@pytest.mark.parametrize("backend", ["numpy", "compiled"])
+def test_kdtree_and_all_pairs_agree_bit_for_bit(backend):
+    """The neighbour search only narrows the candidates; sums run in index order either way."""
+    sc = replace(PRESETS["gca-3d"], horizon=20.0, sigma=20.0)
+    a = simulate(replace(sc, neighbour_search="all-pairs"), backend=backend)
+    b = simulate(replace(sc, neighbour_search="kdtree"), backend=backend)
+    assert a.states.tobytes() == b.states.tobytes()
+    assert a.min_separation.tobytes() == b.min_separation.tobytes()
+
+
+@pytest.mark.parametrize("backend", ["numpy", "compiled"])
+def test_minima_are_all_pairs_values_alone_or_in_a_batch(backend):
+    """The k-d tree/cell-list path: groups 1600 m apart (beyond rho plus any skin at first),
+    noisy; the reported minima equal the all-pairs ones and do not depend on the batch."""
+    base = PRESETS["gca-2d-head-on"]
+    sc = replace(base, sigma=150.0, horizon=60.0,
+                 groups=(replace(base.groups[0], x=-800.0), replace(base.groups[1], x=800.0)))
+    dense = simulate(replace(sc, neighbour_search="all-pairs"), seeds=[1], backend=backend)
+    alone = simulate(replace(sc, neighbour_search="kdtree"), seeds=[1], backend=backend)
+    batch = simulate(replace(sc, neighbour_search="kdtree"), seeds=list(range(6)),
+                     backend=backend)
+    # an independent all-pairs minimum over the recorded frames bounds the per-step one
+    P = dense.states[0, :, :, :3]
+    frames_min = min(np.linalg.norm(P[f][:6, None] - P[f][None, 6:], axis=-1).min()
+                     for f in range(len(P)))
+    assert dense.min_separation_between[0] <= frames_min + 1e-12
+    for other in (alone.min_separation_between[0], batch.min_separation_between[1]):
+        assert other == dense.min_separation_between[0]
+    assert alone.states[0].tobytes() == batch.states[1].tobytes()
 
 
 def test_rk4_converges_at_fourth_order():

@@ -1,0 +1,130 @@
+"""The compiled backend: the numba kernel of :mod:`swarmstab.stability.kernel` behind the
+driver, with the same interface as :class:`~swarmstab.stability.backend_numpy.NumpyBackend`.
+
+The kernel runs the time loop between two recorded frames in one call. It writes the contacts
+of each step into a buffer sized for a few per UAV; a step with more (or a cell list larger than
+its buffer) makes the backend enlarge the buffer and repeat the interval from the saved state,
+so no contact is ever dropped.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from swarmstab.stability import kernel
+from swarmstab.stability.avoidance import sector_table
+from swarmstab.stability.metrics import CollisionTracker
+from swarmstab.stability.neighbours import uses_kdtree
+from swarmstab.stability.scenario import Scenario
+from swarmstab.stability.swarm import layout_of, rules_in_use, weight_vectors
+
+#: Batches of at least this many UAVs run the threaded kernel; smaller ones the serial one
+#: (thread start-up per stage would cost more than it saves).
+PARALLEL_MIN_UAVS = 2000
+#: Seconds spent in the first kernel call of this process (compilation or cache load).
+FIRST_CALL_SECONDS: dict[str, float] = {}
+
+
+def parameters(sc: Scenario, runs: int, n_uavs: int, dense: bool) -> tuple[np.ndarray,
+                                                                         np.ndarray]:
+    """``prm`` and ``iprm`` of the kernel (:data:`swarmstab.stability.kernel.PRM`, ``IPRM``)."""
+    values = {
+        "V": sc.V, "k": sc.k, "rho": sc.rho, "rho_col": sc.collision_range,
+        "rho_exp": sc.expansion_range, "d_min": sc.d_min, "d1": sc.d1, "d2": sc.d2,
+        "boundary_h": sc.boundary_h, "boundary_v": sc.boundary_v,
+        "theta_max": math.radians(sc.theta_max_deg), "w_c_boost": sc.w_c_boost,
+        "eta_H_max": sc.eta_H_max, "eta_V_max": sc.eta_V_max, "dt": sc.dt,
+        "collision_radius": sc.collision_radius, "skin": 2.0 * sc.V * sc.dt + 1e-9,
+    }
+    ints = {
+        "avoidance": kernel.AVOIDANCE_CODES[sc.avoidance], "scheme": kernel.SCHEME_CODES[sc.scheme],
+        "reference": 1 if sc.avoid_reference == "original" else 0,
+        "cohesion_all": 1 if sc.cohesion_zone == "all" else 0,
+        "vertical": 1 if sc.dims == 3 else 0, "sampled": 1 if sc.integrator == "sampled" else 0,
+        "N": n_uavs, "dense": 1 if dense else 0, "B": runs,
+    }
+    return (np.array([float(values[n]) for n in kernel.PRM]),
+            np.array([int(ints[n]) for n in kernel.IPRM], dtype=np.int64))
+
+
+class CompiledBackend:
+    """The batch's state in SoA arrays and the compiled kernel that advances it."""
+
+    name = "compiled"
+
+    def __init__(self, scenario: Scenario, X0: np.ndarray, runs: int,
+                 tracker: CollisionTracker) -> None:
+        lay = layout_of(scenario)
+        self.sc, self.B, self.N = scenario, runs, lay.n
+        self.M = runs * lay.n
+        self.tracker = tracker
+        self.S = np.ascontiguousarray(np.asarray(X0, float).T)  # (5, M)
+        self.psi_ref = self.S[3].copy()
+        self.theta_ref = self.S[4].copy()
+        self.engaged = np.zeros(self.M, dtype=np.bool_)
+        self.group = np.ascontiguousarray(np.tile(lay.group, runs).astype(np.int64))
+        self.label = np.tile(np.arange(lay.n, dtype=np.uint64), runs)
+        self.home = np.ascontiguousarray(np.tile(lay.home, (runs, 1)).T)
+        self.dense = not uses_kdtree(lay.n, scenario.neighbour_search, scenario.dense_limit)
+        self.prm, self.iprm = parameters(scenario, runs, lay.n, self.dense)
+        self.w_nom, self.w_alien = weight_vectors(scenario)
+        self.used = rules_in_use(scenario, self.w_nom, self.w_alien)
+        lo, axis, value = sector_table()
+        self.lo = np.ascontiguousarray(lo, dtype=np.float64)
+        self.axis = np.ascontiguousarray(axis, dtype=np.int64)
+        self.value = np.ascontiguousarray(value, dtype=np.float64)
+        self.cap = max(8, 4 * lay.n)
+        self.cand_buf = np.empty(1 if self.dense else 64 * self.M, dtype=np.int64)
+        self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
+
+    @property
+    def X(self) -> np.ndarray:
+        """The state as ``(M, 5)`` rows (x, y, z, psi, theta)."""
+        return self.S.T
+
+    def _call(self, noise: np.ndarray, keys: np.ndarray, contacts: np.ndarray,
+              n_contacts: np.ndarray) -> int:
+        args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group, self.label,
+                self.home, noise, keys, self.prm, self.iprm, self.w_nom, self.w_alien,
+                self.used, self.lo, self.axis, self.value, self.tracker.min_separation,
+                self.tracker.min_between, contacts, n_contacts, self.cand_buf)
+        variant = "parallel" if self.fn is kernel.advance_parallel else "serial"
+        if variant not in FIRST_CALL_SECONDS:
+            start = time.perf_counter()
+            out = int(self.fn(*args))
+            FIRST_CALL_SECONDS[variant] = time.perf_counter() - start
+            return out
+        return int(self.fn(*args))
+
+    def advance(self, step0: int, noise: np.ndarray | None, keys: np.ndarray) -> None:
+        """Advance ``len(keys)`` steps (see :meth:`NumpyBackend.advance`)."""
+        n = len(keys)
+        eps = np.zeros((n, 3, self.M)) if noise is None else \
+            np.ascontiguousarray(np.transpose(noise, (0, 2, 1)))
+        keys = np.ascontiguousarray(keys, dtype=np.uint64)
+        saved = [a.copy() for a in (self.S, self.psi_ref, self.theta_ref, self.engaged,
+                                    self.tracker.min_separation, self.tracker.min_between)]
+        while True:
+            contacts = np.zeros((self.B, n, self.cap), dtype=np.int64)
+            n_contacts = np.zeros((self.B, n), dtype=np.int64)
+            need = self._call(eps, keys, contacts, n_contacts)
+            overflow = int(n_contacts.max(initial=0)) > self.cap
+            if need == 0 and not overflow:
+                break
+            if need > 0:
+                self.cand_buf = np.empty(2 * need, dtype=np.int64)
+            if overflow:
+                self.cap = int(n_contacts.max())
+            for a, b in zip((self.S, self.psi_ref, self.theta_ref, self.engaged,
+                             self.tracker.min_separation, self.tracker.min_between), saved,
+                            strict=True):
+                a[...] = b
+        for k in range(n):
+            self.tracker.record_contacts(np.concatenate(
+                [contacts[b, k, :n_contacts[b, k]] for b in range(self.B)]))
+
+
+__all__ = ["FIRST_CALL_SECONDS", "PARALLEL_MIN_UAVS", "CompiledBackend", "parameters"]

@@ -1,0 +1,525 @@
+"""The compiled (numba) kernel of the simulator: the same arithmetic as the NumPy reference.
+
+One call of :func:`advance_parallel` (or :func:`advance_serial`, the same code without threads)
+integrates a batch over the steps between two recorded frames, with the time loop inside:
+per step it tracks the minima and contacts at the step start, builds the neighbour candidates
+(every UAV of the run up to ``dense_limit`` UAVs, else a uniform-grid cell list), and takes one
+RK4 step with the rules evaluated at every stage (or held over the step in ``sampled`` mode).
+
+Arrays are component-first (SoA): the state is ``S[5, M]`` with rows x, y, z, psi, theta over
+the ``M = B * N`` UAVs of the batch. Every sum over neighbours runs over them in ascending
+index order, the order of the NumPy path's sorted pair lists, so that both backends add the
+same numbers in the same order; the rule arithmetic follows :mod:`swarmstab.stability.rules`,
+:mod:`swarmstab.stability.avoidance` and :meth:`swarmstab.stability.swarm.SwarmModel.commands`
+operation by operation, and the kinematics are the generated
+:func:`swarmstab.stability.kernel_kinematics.agent_rates`.
+
+Scalar parameters travel in two arrays, ``prm`` (floats, :data:`PRM`) and ``iprm`` (integers,
+:data:`IPRM`), so that one compiled signature serves every scenario.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+
+import numpy as np
+from numba import njit, prange
+
+from swarmstab.stability.kernel_kinematics import agent_rates
+
+#: Names of the float parameters, in the order of ``prm``.
+PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h", "boundary_v",
+       "theta_max", "w_c_boost", "eta_H_max", "eta_V_max", "dt", "collision_radius", "skin")
+#: Names of the integer parameters, in the order of ``iprm``.
+IPRM = ("avoidance", "scheme", "reference", "cohesion_all", "vertical", "sampled", "N",
+        "dense", "B")
+AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
+SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
+
+COINCIDENT = 1e-9
+PI = math.pi
+TWO_PI = 2.0 * math.pi
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+_S30 = np.uint64(30)
+_S27 = np.uint64(27)
+_S31 = np.uint64(31)
+_S11 = np.uint64(11)
+
+
+@njit(cache=True, inline="always")
+def _rem2pi(x: float) -> float:
+    """``numpy.remainder(x, 2 pi)``, bit for bit, without ``fmod`` on ``(-2 pi, 4 pi)``: there
+    ``fmod(x, 2 pi)`` is ``x`` or (Sterbenz) the exact ``x - 2 pi``, and the sign fix-up of
+    the remainder adds ``2 pi`` to a negative ``x``."""
+    if 0.0 <= x < TWO_PI:
+        return x
+    if -TWO_PI < x < 0.0:
+        return x + TWO_PI
+    if TWO_PI <= x < 2.0 * TWO_PI:
+        return x - TWO_PI
+    return np.remainder(x, TWO_PI)
+
+
+@njit(cache=True, inline="always")
+def _wrap(a: float) -> float:
+    """:func:`swarmstab.stability.angles.wrap`, bit for bit."""
+    return PI - _rem2pi(PI - a)
+
+
+@njit(cache=True, inline="always")
+def _clip(x: float, lo: float, hi: float) -> float:
+    return min(max(x, lo), hi)
+
+
+@njit(cache=True, inline="always")
+def _score(key: np.uint64, label: np.uint64) -> float:
+    """:func:`swarmstab.stability.rules.hashed_scores` of one (key, label)."""
+    z = key ^ (label * _GOLDEN)
+    z = (z ^ (z >> _S30)) * _MIX1
+    z = (z ^ (z >> _S27)) * _MIX2
+    z = z ^ (z >> _S31)
+    return float(z >> _S11)
+
+
+@njit(cache=True, inline="always")
+def _toward(ox: float, oy: float, oz: float, active: bool,
+            vertical: bool) -> tuple[float, float, bool]:
+    """:func:`swarmstab.stability.rules.toward`: azimuth, elevation, activity. The angles of an
+    inactive rule (weight times 0) and the elevation in 2D are never used: not computed."""
+    length = math.sqrt(ox ** 2 + oy ** 2 + oz ** 2)
+    on = active and length > COINCIDENT
+    if not on:
+        return 0.0, 0.0, False
+    psi = math.atan2(oy, ox)
+    theta = math.atan2(oz, math.hypot(ox, oy)) if vertical else 0.0
+    return psi, theta, True
+
+
+@njit(cache=True, inline="always")
+def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
+                    lo: np.ndarray, axis: np.ndarray, value: np.ndarray) -> float:
+    """f_1 of (28): :func:`swarmstab.stability.avoidance.turn_direction`."""
+    h = _rem2pi(heading - lo[0]) + lo[0]
+    sector = 0
+    for q in range(lo.shape[0]):  # searchsorted(lo, h, 'right') - 1
+        if lo[q] <= h:
+            sector = q
+    offset = rx - cx if axis[sector] == 0 else ry - cy
+    return value[sector] if offset >= 0 else -value[sector]
+
+
+@njit(cache=True, inline="always")
+def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
+                label: np.ndarray, key: np.uint64, home: np.ndarray, psi_ref: np.ndarray,
+                theta_ref: np.ndarray, sin_psi: np.ndarray, cos_psi: np.ndarray,
+                cand: np.ndarray, n_cand: int, cand_lo: int,
+                prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
+                used: np.ndarray, lo: np.ndarray, axis: np.ndarray,
+                value: np.ndarray) -> tuple[float, float, bool]:
+    """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
+
+    Candidates are ``cand[cand_lo : cand_lo + n_cand]`` (ascending), or, when ``n_cand < 0``,
+    every UAV ``cand_lo .. cand_lo - n_cand - 1`` of the run (dense search).
+    """
+    rho, rho_col, rho_exp = prm[2], prm[3], prm[4]
+    theta_max = prm[10]
+    mode, scheme = iprm[0], iprm[1]
+    vertical = iprm[4] == 1
+    px, py, pz, psi, theta = S[0, i], S[1, i], S[2, i], S[3, i], S[4, i]
+    gi = group[i]
+    dense = n_cand < 0
+    count = -n_cand if dense else n_cand
+    # one pass over the candidates within rho: own-group and alien sums, the close sums for
+    # both dispersion distances ICA can choose (31), nearest and random neighbour, alignment
+    dmin_a = prm[6] if mode == 2 else prm[5]
+    dmin_b = prm[7] if mode == 2 else prm[5]
+    ox = oy = oz = 0.0
+    own_n = 0.0
+    ax = ay = az = 0.0
+    al_n = 0.0
+    qax = qay = qaz = 0.0
+    close_a = 0.0
+    qbx = qby = qbz = 0.0
+    close_b = 0.0
+    best_d = np.inf
+    nx = ny = nz = 0.0
+    best_s = np.inf
+    best_j = rand_j = -1
+    rx_ = ry_ = rz_ = 0.0
+    sin_s = cos_s = th_s = 0.0
+    for c in range(count):
+        j = cand_lo + c if dense else cand[cand_lo + c]
+        if j == i:
+            continue
+        dx = seen[0, j] - px
+        dy = seen[1, j] - py
+        dz = seen[2, j] - pz
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if d > rho:
+            continue
+        if group[j] != gi:
+            ax += dx
+            ay += dy
+            az += dz
+            al_n += 1.0
+            continue
+        ox += dx
+        oy += dy
+        oz += dz
+        own_n += 1.0
+        if d < dmin_a:
+            qax += dx
+            qay += dy
+            qaz += dz
+            close_a += 1.0
+        if d < dmin_b:
+            qbx += dx
+            qby += dy
+            qbz += dz
+            close_b += 1.0
+        if d < best_d:
+            best_d = d
+            best_j = j
+            nx, ny, nz = dx, dy, dz
+        sc = _score(key, label[j])
+        if sc < best_s:
+            best_s = sc
+            rand_j = j
+            rx_, ry_, rz_ = dx, dy, dz
+        sin_s += sin_psi[j]
+        cos_s += cos_psi[j]
+        th_s += S[4, j]
+    if al_n > 0:
+        ax, ay, az = ax / al_n, ay / al_n, az / al_n
+    mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
+    # avoidance (26)-(31)
+    alien = al_n > 0
+    adist = math.sqrt(ax ** 2 + ay ** 2 + az ** 2)
+    w_av = 1.0 if (alien and adist <= rho_col) else 0.0
+    cx, cy, cz = px + ax, py + ay, pz + az
+    if scheme == 2:
+        f = own_n / (own_n + 1.0)
+        rx, ry, rz = px + mx * f, py + my * f, pz + mz * f
+    else:
+        rx, ry, rz = px, py, pz
+    if iprm[2] == 1:
+        pref, tref = psi_ref[i], theta_ref[i]
+    else:
+        pref, tref = psi, theta
+    f1 = _turn_direction(pref, rx, ry, cx, cy, lo, axis, value)
+    f2 = 1.0 if rz >= cz else -1.0
+    psi_av = _wrap(pref + f1 * PI / 2)
+    theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
+    boost = False
+    if mode == 1 and scheme == 1:
+        out = math.hypot(mx, my) > prm[8] or abs(mz) > prm[9]
+        boost = alien and own_n > 0 and out
+        if boost:
+            w_av = 0.0
+    near = mode == 2 and alien and adist <= rho_exp  # ICA: d1 inside rho_exp, else d2
+    if near or mode != 2:
+        qx, qy, qz, close_n = qax, qay, qaz, close_a
+    else:
+        qx, qy, qz, close_n = qbx, qby, qbz, close_b
+    if mode == 0:
+        w_av = 0.0
+        alien = False
+    W = w_alien if alien else w_nom
+    w_c = prm[11] if boost else W[0]
+    dpsi = W[5] * w_av * _wrap(psi_av - psi)
+    dtheta = W[5] * w_av * (theta_av - theta)
+    if used[0]:  # cohesion (12)-(13)
+        if iprm[3] == 1:
+            cnt = own_n
+            tx, ty, tz = mx, my, mz
+        else:
+            cnt = own_n - close_n
+            tx, ty, tz = ((ox - qx) / cnt, (oy - qy) / cnt, (oz - qz) / cnt) if cnt > 0 \
+                else (0.0, 0.0, 0.0)
+        p_t, t_t, act = _toward(tx, ty, tz, cnt > 0, vertical)
+        if act:
+            dpsi += w_c * _wrap(p_t - psi)
+            dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
+    if used[1] and best_d > COINCIDENT and best_d < np.inf:  # following (14)-(19)
+        same = best_j == rand_j
+        hn = math.hypot(nx, ny)
+        hr = hn if same else math.hypot(rx_, ry_)
+        sx = nx / hn if hn > 0 else 1.0
+        sy = ny / hn if hn > 0 else 0.0
+        sx += rx_ / hr if hr > 0 else 1.0
+        sy += ry_ / hr if hr > 0 else 0.0
+        p_t = math.atan2(ny, nx) if math.hypot(sy, sx) < 1e-12 else math.atan2(sy, sx)
+        if vertical:
+            en = math.atan2(nz, hn)
+            t_t = 0.5 * (en + (en if same else math.atan2(rz_, hr)))
+        else:
+            t_t = 0.0
+        dpsi += W[1] * _wrap(p_t - psi)
+        dtheta += W[1] * (_clip(t_t, -theta_max, theta_max) - theta)
+    if used[2]:  # homing (20)-(21)
+        p_t, t_t, act = _toward(home[0, i] - px, home[1, i] - py, home[2, i] - pz, True,
+                                vertical)
+        if act:
+            dpsi += W[2] * _wrap(p_t - psi)
+            dtheta += W[2] * (_clip(t_t, -theta_max, theta_max) - theta)
+    if used[3]:  # dispersion (22)-(23)
+        if close_n > 0:
+            tx, ty, tz = -(qx / close_n), -(qy / close_n), -(qz / close_n)
+        else:
+            tx, ty, tz = -0.0, -0.0, -0.0
+        p_t, t_t, act = _toward(tx, ty, tz, close_n > 0, vertical)
+        if act:
+            dpsi += W[3] * _wrap(p_t - psi)
+            dtheta += W[3] * (_clip(t_t, -theta_max, theta_max) - theta)
+    if used[4] and own_n > 0:  # alignment (24)-(25)
+        p_t = psi if math.hypot(sin_s, cos_s) < 1e-12 else math.atan2(sin_s, cos_s)
+        t_t = th_s / own_n
+        on = W[4]
+        dpsi += on * _wrap(p_t - psi)
+        dtheta += on * (_clip(t_t, -theta_max, theta_max) - theta)
+    if not vertical:
+        dtheta = 0.0
+    k = prm[1]
+    return (_clip(k * dpsi, -prm[12], prm[12]), _clip(k * dtheta, -prm[13], prm[13]), alien)
+
+
+@njit(cache=True, inline="always")
+def _grid_scan(S: np.ndarray, base: int, N: int, side: float, lox: float, loy: float,
+               loz: float, nxc: int, nyc: int, nzc: int, counts: np.ndarray,
+               order: np.ndarray, cell_of: np.ndarray, i: int, cutoff: float,
+               reach: np.ndarray, out: np.ndarray, write: bool) -> int:
+    """Candidates of UAV ``i`` in the 27 cells around its own (written to ``out`` when
+    ``write``); returns how many there are."""
+    q0 = cell_of[i - base]
+    c = q0 % nzc
+    b = (q0 // nzc) % nyc
+    a = q0 // (nzc * nyc)
+    n_here = 0
+    for aa in range(max(a - 1, 0), min(a + 2, nxc)):
+        for bb in range(max(b - 1, 0), min(b + 2, nyc)):
+            for cc in range(max(c - 1, 0), min(c + 2, nzc)):
+                q = (aa * nyc + bb) * nzc + cc
+                for t in range(counts[q], counts[q + 1]):
+                    j = base + order[t]
+                    if j == i:
+                        continue
+                    dx = S[0, j] - S[0, i]
+                    dy = S[1, j] - S[1, i]
+                    dz = S[2, j] - S[2, i]
+                    if math.sqrt(dx * dx + dy * dy + dz * dz) <= cutoff + reach[j]:
+                        if write:
+                            out[n_here] = j
+                        n_here += 1
+    return n_here
+
+
+@njit(cache=True, inline="always")
+def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.ndarray,
+                cand_count: np.ndarray, cand_buf: np.ndarray, offset: int,
+                reach: np.ndarray) -> int:
+    """Candidates of every UAV of the run at ``base``: the UAVs ``j`` with
+    ``|P_j - P_i| <= cutoff + reach[j]`` (``reach``: the perceived-offset bound of ``j``),
+    found in the 27 cells around ``i`` of a grid of side ``cutoff + max(reach)``, sorted
+    ascending, written from ``cand_buf[offset]`` on. Returns the end offset, or ``-needed``
+    when ``cand_buf`` is too small."""
+    side = cutoff + np.max(reach[base:base + N])
+    lox = np.min(S[0, base:base + N])
+    loy = np.min(S[1, base:base + N])
+    loz = np.min(S[2, base:base + N])
+    nxc = int((np.max(S[0, base:base + N]) - lox) / side) + 1
+    nyc = int((np.max(S[1, base:base + N]) - loy) / side) + 1
+    nzc = int((np.max(S[2, base:base + N]) - loz) / side) + 1
+    cells = nxc * nyc * nzc
+    cell_of = np.empty(N, dtype=np.int64)
+    counts = np.zeros(cells + 1, dtype=np.int64)
+    for u in range(N):
+        a = min(int((S[0, base + u] - lox) / side), nxc - 1)
+        b = min(int((S[1, base + u] - loy) / side), nyc - 1)
+        c = min(int((S[2, base + u] - loz) / side), nzc - 1)
+        cell_of[u] = (a * nyc + b) * nzc + c
+        counts[cell_of[u] + 1] += 1
+    for q in range(cells):
+        counts[q + 1] += counts[q]
+    order = np.empty(N, dtype=np.int64)
+    fill = counts[:cells].copy()
+    for u in range(N):  # ascending u within each cell
+        order[fill[cell_of[u]]] = u
+        fill[cell_of[u]] += 1
+    for u in prange(N):  # pass 1: how many candidates
+        cand_count[base + u] = _grid_scan(S, base, N, side, lox, loy, loz, nxc, nyc, nzc,
+                                          counts, order, cell_of, base + u, cutoff, reach,
+                                          cand_buf, False)
+    total = offset
+    for u in range(N):
+        cand_start[base + u] = total
+        total += cand_count[base + u]
+    if total > cand_buf.shape[0]:
+        return -total
+    for u in prange(N):  # pass 2: write, then sort ascending (insertion sort)
+        lo_u = cand_start[base + u]
+        n_u = cand_count[base + u]
+        seg = cand_buf[lo_u:lo_u + n_u]
+        _grid_scan(S, base, N, side, lox, loy, loz, nxc, nyc, nzc, counts, order, cell_of,
+                   base + u, cutoff, reach, seg, True)
+        for x in range(1, n_u):
+            v = seg[x]
+            y = x - 1
+            while y >= 0 and seg[y] > v:
+                seg[y + 1] = seg[y]
+                y -= 1
+            seg[y + 1] = v
+    return total
+
+
+@njit(cache=True)
+def _track(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, dense: bool,
+           cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray, rho: float,
+           radius: float, min_sep: np.ndarray, min_between: np.ndarray, b: int,
+           contacts: np.ndarray, n_contacts: np.ndarray, k: int) -> None:
+    """Minima and contacts of run ``b`` at the step start (true positions); exact all-pairs
+    values: a grid search that saw no pair within rho falls back to every pair when the
+    step could lower the run's minimum."""
+    sep = np.inf
+    between = np.inf
+    nc = 0
+    cap = contacts.shape[2]
+    for u in range(N):
+        i = base + u
+        count = N if dense else cand_count[i]
+        for c in range(count):
+            j = base + c if dense else cand_buf[cand_start[i] + c]
+            if j <= i:
+                continue
+            dx = S[0, j] - S[0, i]
+            dy = S[1, j] - S[1, i]
+            dz = S[2, j] - S[2, i]
+            d = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if d < sep:
+                sep = d
+            if group[j] != group[i] and d < between:
+                between = d
+            if d < radius:
+                if nc < cap:
+                    contacts[b, k, nc] = i * M + j
+                nc += 1
+    if not dense and ((sep > rho and min_sep[b] > rho) or (between > rho
+                                                             and min_between[b] > rho)):
+        for u in range(N):
+            i = base + u
+            for v in range(u + 1, N):
+                j = base + v
+                dx = S[0, j] - S[0, i]
+                dy = S[1, j] - S[1, i]
+                dz = S[2, j] - S[2, i]
+                d = math.sqrt(dx * dx + dy * dy + dz * dz)
+                if d < sep:
+                    sep = d
+                if group[j] != group[i] and d < between:
+                    between = d
+    n_contacts[b, k] = nc
+    if sep < min_sep[b]:
+        min_sep[b] = sep
+    if between < min_between[b]:
+        min_between[b] = between
+
+
+def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, prm, iprm,
+             w_nom, w_alien, used, lo, axis, value, min_sep, min_between, contacts,
+             n_contacts, cand_buf):
+    """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
+    needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats)."""
+    B, N = iprm[8], iprm[6]
+    M = B * N
+    dense = iprm[7] == 1
+    sampled = iprm[5] == 1
+    dt = prm[14]
+    V = prm[0]
+    cutoff = prm[2] + prm[16]
+    cand_start = np.zeros(M, dtype=np.int64)
+    cand_count = np.zeros(M, dtype=np.int64)
+    reach = np.zeros(M)
+    seen = np.empty((3, M))
+    Y = np.empty((5, M))
+    K = np.empty((4, 5, M))
+    eta = np.empty((2, M))
+    alien_now = np.empty(M, dtype=np.bool_)
+    sin_psi = np.empty(M)
+    cos_psi = np.empty(M)
+    for k in range(keys.shape[0]):
+        for i in prange(M):
+            if not engaged[i]:
+                psi_ref[i] = S[3, i]
+                theta_ref[i] = S[4, i]
+            for c in range(3):
+                seen[c, i] = S[c, i] + noise[k, c, i]
+            reach[i] = math.sqrt(noise[k, 0, i] ** 2 + noise[k, 1, i] ** 2
+                                 + noise[k, 2, i] ** 2)
+        if not dense:
+            offset = 0
+            for b in range(B):
+                offset = _build_grid(S, b * N, N, cutoff, cand_start, cand_count, cand_buf,
+                                     offset, reach)
+                if offset < 0:
+                    return -offset
+        for b in prange(B):
+            _track(S, group, b * N, N, M, dense, cand_start, cand_count, cand_buf, prm[2],
+                   prm[15], min_sep, min_between, b, contacts, n_contacts, k)
+        for stage in range(4):
+            if stage == 0:
+                for i in prange(M):
+                    for c in range(5):
+                        Y[c, i] = S[c, i]
+            else:
+                h = dt if stage == 3 else 0.5 * dt
+                for i in prange(M):
+                    for c in range(5):
+                        Y[c, i] = S[c, i] + h * K[stage - 1, c, i]
+            if stage == 0 or not sampled:
+                for i in prange(M):
+                    if stage > 0:  # perceived positions move with the stage state
+                        for c in range(3):
+                            seen[c, i] = Y[c, i] + noise[k, c, i]
+                    sin_psi[i] = math.sin(Y[3, i])  # the alignment rule's sums (24)
+                    cos_psi[i] = math.cos(Y[3, i])
+                for i in prange(M):
+                    base = (i // N) * N
+                    n_c = -N if dense else cand_count[i]
+                    lo_c = base if dense else cand_start[i]
+                    eh, ev, al = uav_command(i, Y, seen, group, label, keys[k, i], home, psi_ref,
+                                             theta_ref, sin_psi, cos_psi, cand_buf, n_c, lo_c,
+                                             prm, iprm, w_nom, w_alien, used, lo, axis, value)
+                    eta[0, i] = eh
+                    eta[1, i] = ev
+                    if stage == 0:
+                        alien_now[i] = al
+            for i in prange(M):
+                r = agent_rates(Y[3, i], Y[4, i], V, eta[0, i], eta[1, i])
+                for c in range(5):
+                    K[stage, c, i] = r[c]
+        theta_max = prm[10]
+        for i in prange(M):
+            for c in range(5):
+                S[c, i] = S[c, i] + (dt / 6.0) * (K[0, c, i] + 2.0 * K[1, c, i]
+                                                  + 2.0 * K[2, c, i] + K[3, c, i])
+            S[3, i] = _wrap(S[3, i])
+            S[4, i] = _clip(S[4, i], -theta_max, theta_max)
+            engaged[i] = alien_now[i]
+    return 0
+
+
+def _named(fn, name: str):  # a copy of ``fn`` under its own name: its own cache entry
+    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__,
+                              fn.__closure__)
+    copy.__qualname__ = name
+    return copy
+
+
+#: The kernel with threads over the UAVs (prange) and without (small batches).
+advance_parallel = njit(cache=True, parallel=True)(_named(_advance, "advance_parallel"))
+advance_serial = njit(cache=True)(_named(_advance, "advance_serial"))
+
+__all__ = ["AVOIDANCE_CODES", "IPRM", "PRM", "SCHEME_CODES", "advance_parallel",
+           "advance_serial", "uav_command"]

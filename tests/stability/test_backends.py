@@ -1,0 +1,159 @@
+"""The compiled backend against the NumPy reference: trajectories and metrics agree.
+
+Differential tests: every preset and hypothesis-drawn scenarios, with and without noise, 200
+steps or more; trajectories agree to 1e-9 relative (positions relative to the scene's size,
+headings modulo 2 pi) and every metric agrees (event counts exactly).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, reject, settings
+from hypothesis import strategies as st
+
+from swarmstab.derivations import agent
+from swarmstab.derivations.errors import InputError
+from swarmstab.stability import backends, compiled
+from swarmstab.stability.scenario import AVOIDANCE, PRESETS, SCHEMES, Group, Scenario, Weights
+from swarmstab.stability.simulate import simulate
+
+pytestmark = pytest.mark.skipif(not backends.numba_available(), reason="numba does not import")
+RTOL = 1e-9
+
+
+def assert_same_runs(a, b) -> None:
+    """Trajectories to RTOL and every metric; collision events exactly."""
+    A, Bs = a.states, b.states
+    scale = 1.0 + np.max(np.abs(Bs[..., :3]))
+    np.testing.assert_array_less(np.abs(A[..., :3] - Bs[..., :3]), RTOL * scale + 1e-300)
+    dpsi = np.abs(np.angle(np.exp(1j * (A[..., 3] - Bs[..., 3]))))
+    assert np.all(dpsi <= RTOL * math.pi), float(dpsi.max())
+    np.testing.assert_allclose(A[..., 4], Bs[..., 4], rtol=0, atol=RTOL)
+    for name in ("collisions_within", "collisions_between"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    for name in ("min_separation", "min_separation_between", "safety"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.array_equal(np.isinf(x), np.isinf(y))
+        fin = np.isfinite(y)
+        np.testing.assert_allclose(x[fin], y[fin], rtol=RTOL, atol=RTOL * scale)
+    for key, series in b.series.items():
+        np.testing.assert_allclose(a.series[key], series, rtol=RTOL, atol=RTOL * scale,
+                                   err_msg=key)
+
+
+@pytest.mark.parametrize("sigma", [0.0, 25.0])
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_preset_agrees(name, sigma):
+    sc = replace(PRESETS[name], horizon=25.0, record_every=5)  # 250 steps
+    if sigma:
+        sc = replace(sc, sigma=sigma)
+    seeds = [0, 3]
+    assert_same_runs(simulate(sc, seeds=seeds, backend="compiled"),
+                     simulate(sc, seeds=seeds, backend="numpy"))
+
+
+@pytest.mark.parametrize("extra", [
+    {"integrator": "sampled"},
+    {"avoid_reference": "original", "scheme": "cohesion-enhancement"},
+    {"scheme": "conflict-free", "cohesion_zone": "all"},
+    {"neighbour_search": "kdtree", "sigma": 40.0},
+    {"avoidance": "ica", "neighbour_search": "kdtree"},
+])
+def test_options_agree(extra):
+    sc = replace(PRESETS["gca-3d"], horizon=20.0, record_every=4, **extra)
+    sc = replace(sc, groups=tuple(replace(g, x=g.x * 0.3) for g in sc.groups))  # they meet
+    assert_same_runs(simulate(sc, seeds=[1, 2], backend="compiled"),
+                     simulate(sc, seeds=[1, 2], backend="numpy"))
+
+
+@st.composite
+def scenarios(draw) -> Scenario:
+    dims = draw(st.sampled_from([2, 3]))
+    groups = []
+    for g in range(draw(st.integers(1, 3))):
+        groups.append(Group(
+            name=f"G{g}", size=draw(st.integers(1, 6)), x=draw(st.floats(-300, 300)) + 500 * g,
+            y=draw(st.floats(-300, 300)), z=draw(st.floats(-40, 40)) if dims == 3 else 0.0,
+            heading_deg=draw(st.floats(-180, 180)), spread=draw(st.floats(40, 250)),
+            min_spacing=draw(st.floats(0, 15)), heading_spread_deg=draw(st.floats(0, 180))))
+    weights = Weights(**{w: draw(st.floats(0, 1)) for w in ("w_c", "w_f", "w_h", "w_d", "w_a")})
+    try:
+        return Scenario(
+            name="drawn", dims=dims, groups=tuple(groups), V=draw(st.floats(5, 30)),
+            k=draw(st.floats(0.3, 3)), rho=draw(st.floats(150, 1200)),
+            d_min=draw(st.floats(20, 150)), weights=weights,
+            avoidance=draw(st.sampled_from(AVOIDANCE)) if len(groups) > 1 else "none",
+            scheme=draw(st.sampled_from(SCHEMES)),
+            avoid_reference=draw(st.sampled_from(["current", "original"])),
+            cohesion_zone=draw(st.sampled_from(["beyond-d_min", "all"])),
+            sigma=draw(st.sampled_from([0.0, 10.0])),
+            neighbour_search=draw(st.sampled_from(["all-pairs", "kdtree"])),
+            integrator=draw(st.sampled_from(["rk4", "sampled"])),
+            eta_H_max=draw(st.floats(1, 10)), eta_V_max=draw(st.floats(1, 10)),
+            dt=0.1, horizon=20.0, record_every=10, seed=draw(st.integers(0, 10**6)))
+    except InputError:
+        reject()
+
+
+@settings(max_examples=25, deadline=None)
+@given(scenarios())
+def test_drawn_scenarios_agree(sc):
+    try:
+        ref = simulate(sc, backend="numpy")
+    except InputError:
+        return
+    assert_same_runs(simulate(sc, backend="compiled"), ref)
+
+
+def test_crowded_contacts_and_candidates_grow_their_buffers():
+    """A hundred UAVs within 8 m: thousands of pairs in contact (the first buffer holds 4 a
+    UAV) and 99 candidates a UAV in the cell list (its first buffer holds 64): nothing is
+    dropped."""
+    sc = Scenario(name="crowd", dims=3, groups=(Group(name="A", size=100, spread=8.0,
+                                                       min_spacing=0.0),),
+                  weights=Weights(w_c=0.2, w_f=0.0, w_h=0.7, w_d=0.5, w_a=0.0),
+                  neighbour_search="kdtree", horizon=3.0)
+    a = simulate(sc, backend="compiled")
+    b = simulate(sc, backend="numpy")
+    assert a.collisions_within[0] > 400
+    assert_same_runs(a, b)
+
+
+def test_generated_kinematics_module_is_current():
+    from pathlib import Path
+
+    path = Path(compiled.__file__).with_name("kernel_kinematics.py")
+    assert path.read_text() == compiled.kinematics_module_source()
+
+
+def test_kernel_kinematics_match_the_symbolic_agent_model(rng):
+    from swarmstab.stability.kernel_kinematics import agent_rates
+
+    psi, theta, V, eH, eV = sp.symbols("psi theta V eta_H eta_V", real=True)
+    ref = agent.kinematics(psi, theta, V, eH, eV)
+    for _ in range(20):
+        x = dict(zip((psi, theta, V, eH, eV), (rng.uniform(-3, 3), rng.uniform(-1.2, 1.2),
+                                               rng.uniform(1, 50), rng.normal(0, 5),
+                                               rng.normal(0, 5)), strict=True))
+        got = agent_rates(*(float(v) for v in x.values()))
+        want = [float(e.subs(x).evalf(30)) for e in ref]
+        np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14)
+
+
+def test_backend_selection(monkeypatch):
+    monkeypatch.delenv(backends.ENV, raising=False)
+    assert backends.resolve_backend("auto") == "compiled"
+    monkeypatch.setenv(backends.ENV, "numpy")
+    assert backends.resolve_backend("auto") == "numpy"
+    monkeypatch.setattr(backends, "numba_available", lambda: False)
+    monkeypatch.delenv(backends.ENV)
+    assert backends.resolve_backend("auto") == "numpy"
+    with pytest.raises(InputError, match="needs numba"):
+        backends.resolve_backend("compiled")
+    with pytest.raises(InputError, match="backend must be one of"):
+        backends.resolve_backend("gpu")
