@@ -28,23 +28,30 @@ PARALLEL_MIN_UAVS = 2000
 FIRST_CALL_SECONDS: dict[str, float] = {}
 
 
+#: Steps a cell list serves without noise (its skin covers the motion of that many steps;
+#: with noise the list is rebuilt every step, as the perceived offsets change).
+CELL_LIST_REUSE = 5
+
+
 def parameters(sc: Scenario, runs: int, n_uavs: int, dense: bool) -> tuple[np.ndarray,
                                                                          np.ndarray]:
     """``prm`` and ``iprm`` of the kernel (:data:`swarmstab.stability.kernel.PRM`, ``IPRM``)."""
+    reuse = CELL_LIST_REUSE if sc.sigma == 0 else 1
     values = {
         "V": sc.V, "k": sc.k, "rho": sc.rho, "rho_col": sc.collision_range,
         "rho_exp": sc.expansion_range, "d_min": sc.d_min, "d1": sc.d1, "d2": sc.d2,
         "boundary_h": sc.boundary_h, "boundary_v": sc.boundary_v,
         "theta_max": math.radians(sc.theta_max_deg), "w_c_boost": sc.w_c_boost,
         "eta_H_max": sc.eta_H_max, "eta_V_max": sc.eta_V_max, "dt": sc.dt,
-        "collision_radius": sc.collision_radius, "skin": 2.0 * sc.V * sc.dt + 1e-9,
+        "collision_radius": sc.collision_radius,
+        "skin": 2.0 * sc.V * sc.dt * reuse + 1e-9,
     }
     ints = {
         "avoidance": kernel.AVOIDANCE_CODES[sc.avoidance], "scheme": kernel.SCHEME_CODES[sc.scheme],
         "reference": 1 if sc.avoid_reference == "original" else 0,
         "cohesion_all": 1 if sc.cohesion_zone == "all" else 0,
         "vertical": 1 if sc.dims == 3 else 0, "sampled": 1 if sc.integrator == "sampled" else 0,
-        "N": n_uavs, "dense": 1 if dense else 0, "B": runs,
+        "N": n_uavs, "dense": 1 if dense else 0, "B": runs, "reuse": reuse,
     }
     return (np.array([float(values[n]) for n in kernel.PRM]),
             np.array([int(ints[n]) for n in kernel.IPRM], dtype=np.int64))

@@ -17,6 +17,7 @@ from swarmstab.derivations.equilibrium import (
     derive_circular_equilibrium,
     derive_load_limited_equilibrium,
 )
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
 from swarmstab.derivations.relative import close_loop, derive_relative_model, equal_uavs
 from swarmstab.derivations.symbols import PARAMS, STATE, V, dphi, eta_H_max, k
@@ -51,23 +52,30 @@ common subexpressions shared); the tests check that this file is what the genera
 now. Regenerate with ``python -m swarmstab.stability.compiled``.
 """
 
-from math import cos, sin
-
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 '''
 
 
 def kinematics_module_source() -> str:
     """Source of :mod:`swarmstab.stability.kernel_kinematics`: the lambdified agent model
-    (1)-(5) as a numba function ``agent_rates(psi, theta, V, eta_H, eta_V) -> 5-tuple``."""
+    (1)-(5) as a numba function ``agent_rates(cos_psi, sin_psi, cos_theta, sin_theta, V, eta_H,
+    eta_V) -> 5-tuple``: the model with ``cos(psi)``, ``sin(psi)``, ``cos(theta)`` and
+    ``sin(theta)`` replaced by inputs, which the kernel computes once per stage and shares
+    with the alignment rule."""
     import inspect
 
     psi, theta, V_, eta_H, eta_V = sp.symbols("psi theta V eta_H eta_V", real=True)
-    expr = tuple(agent.kinematics(psi, theta, V_, eta_H, eta_V))
-    fn = sp.lambdify((psi, theta, V_, eta_H, eta_V), expr, modules="math", cse=True)
+    trig = sp.symbols("cos_psi sin_psi cos_theta sin_theta", real=True)
+    expr = tuple(e.subs({sp.cos(psi): trig[0], sp.sin(psi): trig[1], sp.cos(theta): trig[2],
+                         sp.sin(theta): trig[3]})
+                 for e in agent.kinematics(psi, theta, V_, eta_H, eta_V))
+    if any(e.has(psi) or e.has(theta) for e in expr):
+        raise CheckFailedError("agent kinematics depend on the angles other than through their "
+                               "sines and cosines")
+    fn = sp.lambdify((*trig, V_, eta_H, eta_V), expr, modules="math", cse=True)
     body = inspect.getsource(fn).replace("def _lambdifygenerated(", "def agent_rates(")
     return KERNEL_KINEMATICS_HEADER + body
 

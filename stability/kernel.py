@@ -33,7 +33,7 @@ PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h",
        "theta_max", "w_c_boost", "eta_H_max", "eta_V_max", "dt", "collision_radius", "skin")
 #: Names of the integer parameters, in the order of ``iprm``.
 IPRM = ("avoidance", "scheme", "reference", "cohesion_all", "vertical", "sampled", "N",
-        "dense", "B")
+        "dense", "B", "reuse")
 AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
 SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
 
@@ -49,7 +49,7 @@ _S31 = np.uint64(31)
 _S11 = np.uint64(11)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _rem2pi(x: float) -> float:
     """``numpy.remainder(x, 2 pi)``, bit for bit, without ``fmod`` on ``(-2 pi, 4 pi)``: there
     ``fmod(x, 2 pi)`` is ``x`` or (Sterbenz) the exact ``x - 2 pi``, and the sign fix-up of
@@ -63,18 +63,18 @@ def _rem2pi(x: float) -> float:
     return np.remainder(x, TWO_PI)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _wrap(a: float) -> float:
     """:func:`swarmstab.stability.angles.wrap`, bit for bit."""
     return PI - _rem2pi(PI - a)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _clip(x: float, lo: float, hi: float) -> float:
     return min(max(x, lo), hi)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _score(key: np.uint64, label: np.uint64) -> float:
     """:func:`swarmstab.stability.rules.hashed_scores` of one (key, label)."""
     z = key ^ (label * _GOLDEN)
@@ -84,7 +84,7 @@ def _score(key: np.uint64, label: np.uint64) -> float:
     return float(z >> _S11)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _toward(ox: float, oy: float, oz: float, active: bool,
             vertical: bool) -> tuple[float, float, bool]:
     """:func:`swarmstab.stability.rules.toward`: azimuth, elevation, activity. The angles of an
@@ -98,7 +98,7 @@ def _toward(ox: float, oy: float, oz: float, active: bool,
     return psi, theta, True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
                     lo: np.ndarray, axis: np.ndarray, value: np.ndarray) -> float:
     """f_1 of (28): :func:`swarmstab.stability.avoidance.turn_direction`."""
@@ -111,7 +111,7 @@ def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
     return value[sector] if offset >= 0 else -value[sector]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
                 label: np.ndarray, key: np.uint64, home: np.ndarray, psi_ref: np.ndarray,
                 theta_ref: np.ndarray, sin_psi: np.ndarray, cos_psi: np.ndarray,
@@ -286,7 +286,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     return (_clip(k * dpsi, -prm[12], prm[12]), _clip(k * dtheta, -prm[13], prm[13]), alien)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _grid_scan(S: np.ndarray, base: int, N: int, side: float, lox: float, loy: float,
                loz: float, nxc: int, nyc: int, nzc: int, counts: np.ndarray,
                order: np.ndarray, cell_of: np.ndarray, i: int, cutoff: float,
@@ -316,7 +316,7 @@ def _grid_scan(S: np.ndarray, base: int, N: int, side: float, lox: float, loy: f
     return n_here
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.ndarray,
                 cand_count: np.ndarray, cand_buf: np.ndarray, offset: int,
                 reach: np.ndarray) -> int:
@@ -374,19 +374,19 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
     return total
 
 
-@njit(cache=True)
-def _track(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, dense: bool,
-           cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray, rho: float,
-           radius: float, min_sep: np.ndarray, min_between: np.ndarray, b: int,
-           contacts: np.ndarray, n_contacts: np.ndarray, k: int) -> None:
-    """Minima and contacts of run ``b`` at the step start (true positions); exact all-pairs
-    values: a grid search that saw no pair within rho falls back to every pair when the
-    step could lower the run's minimum."""
+@njit(cache=True, inline="always", error_model="numpy")
+def _track_range(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, dense: bool,
+                 cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray,
+                 u0: int, u1: int, radius: float, out: np.ndarray, offset: int,
+                 write: bool) -> tuple[float, float, int]:
+    """Smallest distance, smallest between-group distance and the number of contacts over the
+    pairs ``i < j`` with ``i`` among UAVs ``u0 .. u1 - 1`` of the run at ``base`` (true
+    positions); with ``write`` the contact keys ``i * M + j`` go to ``out[offset:]``, in
+    ascending order."""
     sep = np.inf
     between = np.inf
     nc = 0
-    cap = contacts.shape[2]
-    for u in range(N):
+    for u in range(u0, u1):
         i = base + u
         count = N if dense else cand_count[i]
         for c in range(count):
@@ -402,23 +402,42 @@ def _track(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, dense: b
             if group[j] != group[i] and d < between:
                 between = d
             if d < radius:
-                if nc < cap:
-                    contacts[b, k, nc] = i * M + j
+                if write and offset + nc < out.shape[0]:
+                    out[offset + nc] = i * M + j
                 nc += 1
-    if not dense and ((sep > rho and min_sep[b] > rho) or (between > rho
-                                                             and min_between[b] > rho)):
-        for u in range(N):
-            i = base + u
-            for v in range(u + 1, N):
-                j = base + v
-                dx = S[0, j] - S[0, i]
-                dy = S[1, j] - S[1, i]
-                dz = S[2, j] - S[2, i]
-                d = math.sqrt(dx * dx + dy * dy + dz * dz)
-                if d < sep:
-                    sep = d
-                if group[j] != group[i] and d < between:
-                    between = d
+    return sep, between, nc
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _all_pairs_range(S: np.ndarray, group: np.ndarray, base: int, N: int, u0: int,
+                     u1: int) -> tuple[float, float]:
+    """Smallest distance and smallest between-group distance over every pair ``u < v`` with
+    ``u`` in ``u0 .. u1 - 1`` (the exact fallback of the cell list)."""
+    sep = np.inf
+    between = np.inf
+    for u in range(u0, u1):
+        i = base + u
+        for v in range(u + 1, N):
+            j = base + v
+            dx = S[0, j] - S[0, i]
+            dy = S[1, j] - S[1, i]
+            dz = S[2, j] - S[2, i]
+            d = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if d < sep:
+                sep = d
+            if group[j] != group[i] and d < between:
+                between = d
+    return sep, between
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _track_dense(S: np.ndarray, group: np.ndarray, b: int, N: int, M: int,
+                 cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray,
+                 radius: float, min_sep: np.ndarray, min_between: np.ndarray,
+                 contacts: np.ndarray, n_contacts: np.ndarray, k: int) -> None:
+    """Minima and contacts of run ``b`` at the step start, over all its pairs."""
+    sep, between, nc = _track_range(S, group, b * N, N, M, True, cand_start, cand_count,
+                                    cand_buf, 0, N, radius, contacts[b, k], 0, True)
     n_contacts[b, k] = nc
     if sep < min_sep[b]:
         min_sep[b] = sep
@@ -426,18 +445,116 @@ def _track(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, dense: b
         min_between[b] = between
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise, seen,
+             reach) -> None:
+    """Step start of UAVs ``lo_i .. hi_i - 1``: avoidance memory, perceived positions, the
+    perceived-offset bound ``reach`` of the cell list."""
+    for i in range(lo_i, hi_i):
+        if not engaged[i]:
+            psi_ref[i] = S[3, i]
+            theta_ref[i] = S[4, i]
+        for c in range(3):
+            seen[c, i] = S[c, i] + noise[k, c, i]
+        reach[i] = math.sqrt(noise[k, 0, i] ** 2 + noise[k, 1, i] ** 2 + noise[k, 2, i] ** 2)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, seen, noise,
+                  trig, evaluate: bool) -> None:
+    """The stage state ``Y`` of RK4 stage ``stage``, the sines and cosines of its angles
+    (``trig``: cos psi, sin psi, cos theta, sin theta; shared by the kinematics and the
+    alignment rule's sums (24)) and, when the rules are evaluated, the perceived positions, of
+    ``lo_i .. hi_i - 1``."""
+    h = dt if stage == 3 else 0.5 * dt
+    for i in range(lo_i, hi_i):
+        for c in range(5):
+            Y[c, i] = S[c, i] if stage == 0 else S[c, i] + h * K[stage - 1, c, i]
+        if evaluate and stage > 0:  # perceived positions move with the stage state
+            for c in range(3):
+                seen[c, i] = Y[c, i] + noise[k, c, i]
+        trig[0, i] = math.cos(Y[3, i])
+        trig[1, i] = math.sin(Y[3, i])
+        trig[2, i] = math.cos(Y[4, i])
+        trig[3, i] = math.sin(Y[4, i])
+
+
+@njit(cache=True, error_model="numpy")
+def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
+                 evaluate: bool, Y, seen, group, label, home, keys, psi_ref, theta_ref,
+                 trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
+                 w_alien, used, lo, axis, value, eta, alien_now, K) -> None:
+    """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
+    V = prm[0]
+    for i in range(lo_i, hi_i):
+        if evaluate:
+            base = (i // N) * N
+            n_c = -N if dense else cand_count[i]
+            lo_c = base if dense else cand_start[i]
+            eh, ev, al = uav_command(i, Y, seen, group, label, keys[k, i], home, psi_ref,
+                                     theta_ref, trig[1], trig[0], cand_buf, n_c, lo_c, prm,
+                                     iprm, w_nom, w_alien, used, lo, axis, value)
+            eta[0, i] = eh
+            eta[1, i] = ev
+            if stage == 0:
+                alien_now[i] = al
+        r = agent_rates(trig[0, i], trig[1, i], trig[2, i], trig[3, i], V, eta[0, i],
+                        eta[1, i])
+        for c in range(5):
+            K[stage, c, i] = r[c]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _update(lo_i: int, hi_i: int, dt: float, theta_max: float, S, K, engaged,
+            alien_now) -> None:
+    """The RK4 update of ``lo_i .. hi_i - 1``, the heading wrap and the pitch limit."""
+    for i in range(lo_i, hi_i):
+        for c in range(5):
+            S[c, i] = S[c, i] + (dt / 6.0) * (K[0, c, i] + 2.0 * K[1, c, i]
+                                              + 2.0 * K[2, c, i] + K[3, c, i])
+        S[3, i] = _wrap(S[3, i])
+        S[4, i] = _clip(S[4, i], -theta_max, theta_max)
+        engaged[i] = alien_now[i]
+
+
+#: UAVs per parallel chunk of the cell-list path.
+CHUNK = 256
+
+
+def _copy(fn, name: str):
+    """A copy of the Python function ``fn`` under its own name (its own numba entry)."""
+    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__,
+                              fn.__closure__)
+    copy.__qualname__ = name
+    return copy
+
+
+# Called once per chunk of the cell-list path (not inlined: numba cannot inline these inside
+# a parallel loop there); the dense path inlines the originals.
+_jit = njit(cache=True, error_model="numpy")
+_prepare_chunk = _jit(_copy(_prepare.py_func, "_prepare_chunk"))
+_inputs_chunk = _jit(_copy(_stage_inputs.py_func, "_inputs_chunk"))
+_rates_chunk = _stage_rates
+_update_chunk = _jit(_copy(_update.py_func, "_update_chunk"))
+
+
 def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, prm, iprm,
              w_nom, w_alien, used, lo, axis, value, min_sep, min_between, contacts,
              n_contacts, cand_buf):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
-    needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats)."""
+    needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats).
+
+    Dense search: the runs are independent, so each thread takes whole runs through every
+    step of the interval (no barrier per stage). Cell list: per step the grid is built, then
+    every stage runs over chunks of :data:`CHUNK` UAVs in parallel.
+    """
     B, N = iprm[8], iprm[6]
     M = B * N
     dense = iprm[7] == 1
     sampled = iprm[5] == 1
-    dt = prm[14]
-    V = prm[0]
+    dt, theta_max = prm[14], prm[10]
     cutoff = prm[2] + prm[16]
+    n_steps = keys.shape[0]
     cand_start = np.zeros(M, dtype=np.int64)
     cand_count = np.zeros(M, dtype=np.int64)
     reach = np.zeros(M)
@@ -445,81 +562,90 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
     Y = np.empty((5, M))
     K = np.empty((4, 5, M))
     eta = np.empty((2, M))
-    alien_now = np.empty(M, dtype=np.bool_)
-    sin_psi = np.empty(M)
-    cos_psi = np.empty(M)
-    for k in range(keys.shape[0]):
-        for i in prange(M):
-            if not engaged[i]:
-                psi_ref[i] = S[3, i]
-                theta_ref[i] = S[4, i]
-            for c in range(3):
-                seen[c, i] = S[c, i] + noise[k, c, i]
-            reach[i] = math.sqrt(noise[k, 0, i] ** 2 + noise[k, 1, i] ** 2
-                                 + noise[k, 2, i] ** 2)
-        if not dense:
+    alien_now = np.zeros(M, dtype=np.bool_)
+    trig = np.empty((4, M))
+    if dense:
+        for b in prange(B):
+            lo_i, hi_i = b * N, (b + 1) * N
+            for k in range(n_steps):
+                _prepare(lo_i, hi_i, k, S, psi_ref, theta_ref, engaged, noise, seen, reach)
+                _track_dense(S, group, b, N, M, cand_start, cand_count, cand_buf, prm[15],
+                             min_sep, min_between, contacts, n_contacts, k)
+                for stage in range(4):
+                    evaluate = stage == 0 or not sampled
+                    _stage_inputs(stage, lo_i, hi_i, k, dt, S, K, Y, seen, noise, trig,
+                                  evaluate)
+                    _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, seen, group,
+                                 label, home, keys, psi_ref, theta_ref, trig, cand_start,
+                                 cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, lo,
+                                 axis, value, eta, alien_now, K)
+                _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
+        return 0
+    chunks = (M + CHUNK - 1) // CHUNK
+    reuse = iprm[9]  # steps a cell list serves (its skin covers them; 1 with noise)
+    for k in range(n_steps):
+        for q in prange(chunks):
+            _prepare_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), k, S, psi_ref, theta_ref, engaged,
+                     noise, seen, reach)
+        if k % reuse == 0:
             offset = 0
             for b in range(B):
                 offset = _build_grid(S, b * N, N, cutoff, cand_start, cand_count, cand_buf,
                                      offset, reach)
                 if offset < 0:
                     return -offset
-        for b in prange(B):
-            _track(S, group, b * N, N, M, dense, cand_start, cand_count, cand_buf, prm[2],
-                   prm[15], min_sep, min_between, b, contacts, n_contacts, k)
+        for b in range(B):  # minima and contacts, in parallel chunks of the run
+            base = b * N
+            parts = (N + CHUNK - 1) // CHUNK
+            part_sep = np.empty(parts)
+            part_btw = np.empty(parts)
+            part_nc = np.zeros(parts + 1, dtype=np.int64)
+            for q in prange(parts):
+                sp_, bt_, nc_ = _track_range(S, group, base, N, M, False, cand_start,
+                                             cand_count, cand_buf, q * CHUNK,
+                                             min(N, (q + 1) * CHUNK), prm[15],
+                                             contacts[b, k], 0, False)
+                part_sep[q], part_btw[q], part_nc[q + 1] = sp_, bt_, nc_
+            for q in range(parts):
+                part_nc[q + 1] += part_nc[q]
+            for q in prange(parts):
+                if part_nc[q + 1] > part_nc[q]:
+                    _track_range(S, group, base, N, M, False, cand_start, cand_count,
+                                 cand_buf, q * CHUNK, min(N, (q + 1) * CHUNK), prm[15],
+                                 contacts[b, k], part_nc[q], True)
+            n_contacts[b, k] = part_nc[parts]
+            sep, between = np.min(part_sep), np.min(part_btw)
+            rho = prm[2]
+            if (sep > rho and min_sep[b] > rho) or (between > rho and min_between[b] > rho):
+                for q in prange(parts):  # no pair within rho seen: every pair, exactly
+                    part_sep[q], part_btw[q] = _all_pairs_range(S, group, base, N, q * CHUNK,
+                                                                min(N, (q + 1) * CHUNK))
+                sep = min(sep, np.min(part_sep))
+                between = min(between, np.min(part_btw))
+            if sep < min_sep[b]:
+                min_sep[b] = sep
+            if between < min_between[b]:
+                min_between[b] = between
         for stage in range(4):
-            if stage == 0:
-                for i in prange(M):
-                    for c in range(5):
-                        Y[c, i] = S[c, i]
-            else:
-                h = dt if stage == 3 else 0.5 * dt
-                for i in prange(M):
-                    for c in range(5):
-                        Y[c, i] = S[c, i] + h * K[stage - 1, c, i]
-            if stage == 0 or not sampled:
-                for i in prange(M):
-                    if stage > 0:  # perceived positions move with the stage state
-                        for c in range(3):
-                            seen[c, i] = Y[c, i] + noise[k, c, i]
-                    sin_psi[i] = math.sin(Y[3, i])  # the alignment rule's sums (24)
-                    cos_psi[i] = math.cos(Y[3, i])
-                for i in prange(M):
-                    base = (i // N) * N
-                    n_c = -N if dense else cand_count[i]
-                    lo_c = base if dense else cand_start[i]
-                    eh, ev, al = uav_command(i, Y, seen, group, label, keys[k, i], home, psi_ref,
-                                             theta_ref, sin_psi, cos_psi, cand_buf, n_c, lo_c,
-                                             prm, iprm, w_nom, w_alien, used, lo, axis, value)
-                    eta[0, i] = eh
-                    eta[1, i] = ev
-                    if stage == 0:
-                        alien_now[i] = al
-            for i in prange(M):
-                r = agent_rates(Y[3, i], Y[4, i], V, eta[0, i], eta[1, i])
-                for c in range(5):
-                    K[stage, c, i] = r[c]
-        theta_max = prm[10]
-        for i in prange(M):
-            for c in range(5):
-                S[c, i] = S[c, i] + (dt / 6.0) * (K[0, c, i] + 2.0 * K[1, c, i]
-                                                  + 2.0 * K[2, c, i] + K[3, c, i])
-            S[3, i] = _wrap(S[3, i])
-            S[4, i] = _clip(S[4, i], -theta_max, theta_max)
-            engaged[i] = alien_now[i]
+            evaluate = stage == 0 or not sampled
+            for q in prange(chunks):
+                _inputs_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, dt, S, K, Y, seen,
+                              noise, trig, evaluate)
+            for q in prange(chunks):
+                _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
+                             evaluate, Y, seen, group, label, home, keys, psi_ref, theta_ref,
+                             trig, cand_start, cand_count, cand_buf, prm, iprm,
+                             w_nom, w_alien, used, lo, axis, value, eta, alien_now, K)
+        for q in prange(chunks):
+            _update_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), dt, theta_max, S, K, engaged,
+                    alien_now)
     return 0
 
 
-def _named(fn, name: str):  # a copy of ``fn`` under its own name: its own cache entry
-    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__,
-                              fn.__closure__)
-    copy.__qualname__ = name
-    return copy
-
-
 #: The kernel with threads over the UAVs (prange) and without (small batches).
-advance_parallel = njit(cache=True, parallel=True)(_named(_advance, "advance_parallel"))
-advance_serial = njit(cache=True)(_named(_advance, "advance_serial"))
+advance_parallel = njit(cache=True, parallel=True, error_model="numpy")(
+    _copy(_advance, "advance_parallel"))
+advance_serial = njit(cache=True, error_model="numpy")(_copy(_advance, "advance_serial"))
 
 __all__ = ["AVOIDANCE_CODES", "IPRM", "PRM", "SCHEME_CODES", "advance_parallel",
            "advance_serial", "uav_command"]

@@ -6,14 +6,11 @@ common subexpressions shared); the tests check that this file is what the genera
 now. Regenerate with ``python -m swarmstab.stability.compiled``.
 """
 
-from math import cos, sin
-
 from numba import njit
 
 
-@njit(cache=True, inline="always")
-def agent_rates(psi, theta, V, eta_H, eta_V):
-    x0 = cos(theta)
-    x1 = V*x0
-    x2 = 1/V
-    return (x1*cos(psi), x1*sin(psi), V*sin(theta), eta_H*x2/x0, eta_V*x2,)
+@njit(cache=True, inline="always", error_model="numpy")
+def agent_rates(cos_psi, sin_psi, cos_theta, sin_theta, V, eta_H, eta_V):
+    x0 = V*cos_theta
+    x1 = 1/V
+    return (cos_psi*x0, sin_psi*x0, V*sin_theta, eta_H*x1/cos_theta, eta_V*x1,)

@@ -140,7 +140,9 @@ def test_kernel_kinematics_match_the_symbolic_agent_model(rng):
         x = dict(zip((psi, theta, V, eH, eV), (rng.uniform(-3, 3), rng.uniform(-1.2, 1.2),
                                                rng.uniform(1, 50), rng.normal(0, 5),
                                                rng.normal(0, 5)), strict=True))
-        got = agent_rates(*(float(v) for v in x.values()))
+        p, t = float(x[psi]), float(x[theta])
+        got = agent_rates(math.cos(p), math.sin(p), math.cos(t), math.sin(t),
+                          *(float(x[s]) for s in (V, eH, eV)))
         want = [float(e.subs(x).evalf(30)) for e in ref]
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14)
 
