@@ -313,11 +313,12 @@ def build_kind(directory: Path) -> str | None:
     return "quick" if found.group(1) else "full"
 
 
-def _render(out_dir: Path, quick: bool, jobs: int) -> list[Path]:
+def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None) -> list[Path]:
     """Write every file of the report into the (new, empty) ``out_dir``."""
     fig_dir = out_dir / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
-    results = {name: cache.load_or_compute(name, quick, jobs)[0] for name in EXPERIMENTS}
+    results = {name: cache.load_or_compute(name, quick, jobs, scheduler)[0]
+               for name in EXPERIMENTS}
     version = cache.code_version()
     blocks: list[Block] = [
         Heading(1, TITLE),
@@ -334,7 +335,8 @@ def _render(out_dir: Path, quick: bool, jobs: int) -> list[Path]:
             *sorted(fig_dir.glob("*.svg"))]
 
 
-def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1) -> list[Path]:
+def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1,
+          scheduler: str | None = None) -> list[Path]:
     """Write the report into ``out_dir`` (its ``figures/`` too); returns the files written.
 
     Everything is built in a temporary directory first; ``out_dir`` is created and its files
@@ -343,7 +345,7 @@ def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1) -> li
     """
     out_dir = default_out_dir() if out_dir is None else out_dir
     with tempfile.TemporaryDirectory(prefix="swarmstab-report-") as tmp:
-        built = _render(Path(tmp), quick, jobs)
+        built = _render(Path(tmp), quick, jobs, scheduler)
         (out_dir / "figures").mkdir(parents=True, exist_ok=True)
         written = []
         for path in built:
@@ -356,7 +358,8 @@ def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1) -> li
     return written
 
 
-def check(quick: bool = False, committed_dir: Path | None = None, jobs: int = 1) -> list[str]:
+def check(quick: bool = False, committed_dir: Path | None = None, jobs: int = 1,
+          scheduler: str | None = None) -> list[str]:
     """Rebuild into a temporary directory; return the files of ``committed_dir`` that differ
     from the rebuild, are missing, or are not part of it (stray files in ``figures/``)."""
     committed_dir = default_out_dir() if committed_dir is None else committed_dir
@@ -369,7 +372,7 @@ def check(quick: bool = False, committed_dir: Path | None = None, jobs: int = 1)
                          f"{'--quick ' if quick else ''}compares a {wanted} build (build one "
                          f"with 'swarmstab report {'--quick ' if quick else ''}--out DIR')")
     with tempfile.TemporaryDirectory() as tmp:
-        written = _render(Path(tmp), quick, jobs)
+        written = _render(Path(tmp), quick, jobs, scheduler)
         rel = {p.relative_to(tmp) for p in written}
         diffs = []
         for r in sorted(rel):

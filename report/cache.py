@@ -8,7 +8,6 @@ does not match the current code is stale and is recomputed.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import sys
@@ -16,27 +15,10 @@ from pathlib import Path
 
 from swarmstab.stability.outputs import write_atomic
 from swarmstab.validation import census, eigen_fit, nuav, radius, reproduce
+from swarmstab.validation.provenance import code_version
 from swarmstab.validation.runner import Row, Task, run_tasks
 
 ROOT = Path(__file__).resolve().parent.parent
-SOURCES = ("derivations", "stability", "validation")
-#: Modules that cannot change a number (interface, drawing, benchmarking).
-NOT_NUMERIC = {"cli.py", "plotting.py", "progress.py", "bench.py", "baseline.py", "figures.py",
-               "reproduce_figures.py", "summary.py", "store.py", "describe.py", "outputs.py",
-               "plaintext.py", "__init__.py"}
-
-
-def code_version() -> str:
-    """SHA-256 over the sources the numbers depend on and the validation data."""
-    h = hashlib.sha256()
-    for package in SOURCES:
-        for path in sorted((ROOT / package).rglob("*")):
-            if path.name in NOT_NUMERIC:
-                continue
-            if path.suffix in (".py", ".csv") and "__pycache__" not in path.parts:
-                h.update(str(path.relative_to(ROOT)).encode())
-                h.update(path.read_bytes())
-    return h.hexdigest()[:16]
 
 
 def experiment_tasks(name: str, quick: bool) -> list[Task]:
@@ -106,14 +88,16 @@ def _read(path: Path) -> dict | None:
         return None
 
 
-def load_or_compute(name: str, quick: bool, jobs: int = 1) -> tuple[list[Row], dict]:
+def load_or_compute(name: str, quick: bool, jobs: int = 1,
+                    scheduler: str | None = None) -> tuple[list[Row], dict]:
     """Rows of experiment ``name`` from the cache if fresh, else computed and cached.
 
     Says on stderr whether the rows come from the cache or are recomputed, and why.
     """
     tasks = experiment_tasks(name, quick)
     provenance = {"experiment": name, "size": "quick" if quick else "report",
-                  "tasks": [t.key for t in tasks], "code_version": code_version()}
+                  "tasks": [t.key for t in tasks],
+                  "task_hashes": [t.hash(name) for t in tasks], "code_version": code_version()}
     filename = f"{name}-{provenance['size']}.json"
     reason = "no cached results"
     for directory in dict.fromkeys((writable_dir(), committed_dir())):
@@ -127,7 +111,7 @@ def load_or_compute(name: str, quick: bool, jobs: int = 1) -> tuple[list[Row], d
         reason = "code changed" if old.get("code_version") != provenance["code_version"] \
             else "tasks changed"
     print(f"report: {name}: recomputing {len(tasks)} tasks ({reason})", file=sys.stderr)
-    rows = run_tasks(name, tasks, None, jobs=jobs, progress=None)
+    rows = run_tasks(name, tasks, None, jobs=jobs, progress=None, scheduler=scheduler)
     target = writable_dir()
     target.mkdir(parents=True, exist_ok=True)
     write_atomic(target / filename, lambda p: p.write_text(json.dumps(

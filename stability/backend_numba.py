@@ -23,7 +23,7 @@ from swarmstab.stability.swarm import layout_of, rules_in_use, weight_vectors
 
 #: Batches of at least this many UAVs run the threaded kernel; smaller ones the serial one
 #: (thread start-up per stage would cost more than it saves).
-PARALLEL_MIN_UAVS = 2000
+PARALLEL_MIN_UAVS = 500
 #: Seconds spent in the first kernel call of this process (compilation or cache load).
 FIRST_CALL_SECONDS: dict[str, float] = {}
 

@@ -89,7 +89,7 @@ def _toward(ox: float, oy: float, oz: float, active: bool,
             vertical: bool) -> tuple[float, float, bool]:
     """:func:`swarmstab.stability.rules.toward`: azimuth, elevation, activity. The angles of an
     inactive rule (weight times 0) and the elevation in 2D are never used: not computed."""
-    length = math.sqrt(ox ** 2 + oy ** 2 + oz ** 2)
+    length = math.sqrt(ox * ox + oy * oy + oz * oz)
     on = active and length > COINCIDENT
     if not on:
         return 0.0, 0.0, False
@@ -114,7 +114,7 @@ def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
 @njit(cache=True, inline="always", error_model="numpy")
 def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
                 label: np.ndarray, key: np.uint64, home: np.ndarray, psi_ref: np.ndarray,
-                theta_ref: np.ndarray, sin_psi: np.ndarray, cos_psi: np.ndarray,
+                theta_ref: np.ndarray, trig: np.ndarray,
                 cand: np.ndarray, n_cand: int, cand_lo: int,
                 prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
                 used: np.ndarray, lo: np.ndarray, axis: np.ndarray,
@@ -189,15 +189,15 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             best_s = sc
             rand_j = j
             rx_, ry_, rz_ = dx, dy, dz
-        sin_s += sin_psi[j]
-        cos_s += cos_psi[j]
+        sin_s += trig[1, j]
+        cos_s += trig[0, j]
         th_s += S[4, j]
     if al_n > 0:
         ax, ay, az = ax / al_n, ay / al_n, az / al_n
     mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
     # avoidance (26)-(31)
     alien = al_n > 0
-    adist = math.sqrt(ax ** 2 + ay ** 2 + az ** 2)
+    adist = math.sqrt(ax * ax + ay * ay + az * az)
     w_av = 1.0 if (alien and adist <= rho_col) else 0.0
     cx, cy, cz = px + ax, py + ay, pz + az
     if scheme == 2:
@@ -227,10 +227,15 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     if mode == 0:
         w_av = 0.0
         alien = False
-    W = w_alien if alien else w_nom
-    w_c = prm[11] if boost else W[0]
-    dpsi = W[5] * w_av * _wrap(psi_av - psi)
-    dtheta = W[5] * w_av * (theta_av - theta)
+    # the weight set as scalars (selecting between two arrays would count references)
+    if alien:
+        W0, W1, W2, W3, W4, W5 = w_alien[0], w_alien[1], w_alien[2], w_alien[3], w_alien[4], \
+            w_alien[5]
+    else:
+        W0, W1, W2, W3, W4, W5 = w_nom[0], w_nom[1], w_nom[2], w_nom[3], w_nom[4], w_nom[5]
+    w_c = prm[11] if boost else W0
+    dpsi = W5 * w_av * _wrap(psi_av - psi)
+    dtheta = W5 * w_av * (theta_av - theta)
     if used[0]:  # cohesion (12)-(13)
         if iprm[3] == 1:
             cnt = own_n
@@ -257,14 +262,14 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             t_t = 0.5 * (en + (en if same else math.atan2(rz_, hr)))
         else:
             t_t = 0.0
-        dpsi += W[1] * _wrap(p_t - psi)
-        dtheta += W[1] * (_clip(t_t, -theta_max, theta_max) - theta)
+        dpsi += W1 * _wrap(p_t - psi)
+        dtheta += W1 * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[2]:  # homing (20)-(21)
         p_t, t_t, act = _toward(home[0, i] - px, home[1, i] - py, home[2, i] - pz, True,
                                 vertical)
         if act:
-            dpsi += W[2] * _wrap(p_t - psi)
-            dtheta += W[2] * (_clip(t_t, -theta_max, theta_max) - theta)
+            dpsi += W2 * _wrap(p_t - psi)
+            dtheta += W2 * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[3]:  # dispersion (22)-(23)
         if close_n > 0:
             tx, ty, tz = -(qx / close_n), -(qy / close_n), -(qz / close_n)
@@ -272,12 +277,12 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             tx, ty, tz = -0.0, -0.0, -0.0
         p_t, t_t, act = _toward(tx, ty, tz, close_n > 0, vertical)
         if act:
-            dpsi += W[3] * _wrap(p_t - psi)
-            dtheta += W[3] * (_clip(t_t, -theta_max, theta_max) - theta)
+            dpsi += W3 * _wrap(p_t - psi)
+            dtheta += W3 * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[4] and own_n > 0:  # alignment (24)-(25)
         p_t = psi if math.hypot(sin_s, cos_s) < 1e-12 else math.atan2(sin_s, cos_s)
         t_t = th_s / own_n
-        on = W[4]
+        on = W4
         dpsi += on * _wrap(p_t - psi)
         dtheta += on * (_clip(t_t, -theta_max, theta_max) - theta)
     if not vertical:
@@ -456,7 +461,8 @@ def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise
             theta_ref[i] = S[4, i]
         for c in range(3):
             seen[c, i] = S[c, i] + noise[k, c, i]
-        reach[i] = math.sqrt(noise[k, 0, i] ** 2 + noise[k, 1, i] ** 2 + noise[k, 2, i] ** 2)
+        n0, n1, n2 = noise[k, 0, i], noise[k, 1, i], noise[k, 2, i]
+        reach[i] = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -492,7 +498,7 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
             eh, ev, al = uav_command(i, Y, seen, group, label, keys[k, i], home, psi_ref,
-                                     theta_ref, trig[1], trig[0], cand_buf, n_c, lo_c, prm,
+                                     theta_ref, trig, cand_buf, n_c, lo_c, prm,
                                      iprm, w_nom, w_alien, used, lo, axis, value)
             eta[0, i] = eh
             eta[1, i] = ev

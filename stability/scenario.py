@@ -101,13 +101,12 @@ class Group:
 
     def check_packing(self, dims: int) -> None:
         """Refuse a spacing that cannot fit: ``size`` discs (balls) of radius
-        ``min_spacing/2`` may cover at most half (3D: 0.3) of the disc (ball) of radius
-        ``spread + min_spacing/2``. Random sequential placement jams near 0.55 (2D) and 0.38
-        (3D), so beyond these fractions the rejection sampler of the initial state would not
-        finish."""
+        ``min_spacing/2`` may cover at most 0.85 (3D: 0.65) of the disc (ball) of radius
+        ``spread + min_spacing/2``, below the densest packings (0.91, 0.74); the rejection
+        sampler of the initial state says so if a feasible spacing still jams."""
         if self.size < 2 or self.min_spacing == 0:
             return
-        limit = 0.5 if dims == 2 else 0.3
+        limit = 0.85 if dims == 2 else 0.65
         ratio = 0.5 * self.min_spacing / (self.spread + 0.5 * self.min_spacing)
         fill = self.size * ratio**dims
         if fill > limit:

@@ -94,7 +94,7 @@ def _place_group(sc: Scenario, g_index: int, rng: np.random.Generator) -> list[n
     tries = 0
     while len(placed) < g.size:
         tries += 1
-        if tries > 2000 * g.size:
+        if tries > (2000 * g.size if g.size <= 1000 else 200 * g.size):
             raise InputError(f"group {g.name!r}: cannot place {g.size} UAVs "
                              f"{g.min_spacing} m apart within spread {g.spread} m")
         u = rng.uniform(-1.0, 1.0, 3)

@@ -8,11 +8,12 @@ never a traceback; a closed output pipe (``swarmstab errata | head``) ends quiet
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
 import textwrap
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -166,7 +167,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     from swarmstab.stability.describe import describe_batch, describe_run
     from swarmstab.stability.outputs import PLOT_FORMATS, OutputSet, check_output_file
-    from swarmstab.stability.progress import ProgressBar
+    from swarmstab.stability.progress import Progress
     from swarmstab.stability.scenario_io import apply_overrides, load_scenario
     from swarmstab.stability.simulate import simulate
 
@@ -181,7 +182,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if scenario.seed + args.runs - 1 > 2**63 - 1:
         raise InputError(f"seed + runs - 1 must be below 2^63, got seed {scenario.seed}")
     seeds = [scenario.seed + r for r in range(args.runs)]
-    bar = ProgressBar(f"simulate {scenario.name}", enabled=None if not args.quiet else False)
+    bar = Progress(f"simulate {scenario.name}", enabled=None if not args.quiet else False,
+                   unit="step")
     result = simulate(scenario, seeds=seeds, progress=bar, backend=args.backend)
     summaries = [result.summary(r) for r in range(args.runs)]
     outputs = OutputSet()
@@ -285,9 +287,13 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     results = {}
+    with _sweep_client(args) as client:
+        for name in names:
+            results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
+                                      progress=None if not args.quiet else False,
+                                      client=client)
     for name in names:
-        rows = run_tasks(name, tasks[name], out, jobs=args.jobs,
-                         progress=None if not args.quiet else False)
+        rows = results[name]
         if name == "eigen":
             summary = eigen_fit.observed_orders(rows)
             for r in rows:
@@ -331,9 +337,11 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     results = {}
-    for name in names:
-        results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
-                                  progress=None if not args.quiet else False)
+    with _sweep_client(args) as client:
+        for name in names:
+            results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
+                                      progress=None if not args.quiet else False,
+                                      client=client)
     claims = reproduce.claims_summary(results)
     if out is not None:
         for name in ("table1", "table2"):
@@ -433,16 +441,44 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
     out = check_output_dir(args.out, "--out") if args.out is not None else default_out_dir()
     if args.check:
-        diffs = check(quick=args.quick, committed_dir=out, jobs=args.jobs)
+        diffs = check(quick=args.quick, committed_dir=out, jobs=args.jobs,
+                      scheduler=_scheduler(args))
         if diffs:
             print(f"report in {out} is stale; differing files: " + ", ".join(diffs),
                   file=sys.stderr)
             return 1
         print(f"report in {out} is up to date")
         return 0
-    for path in build(out, quick=args.quick, jobs=args.jobs):
+    for path in build(out, quick=args.quick, jobs=args.jobs, scheduler=_scheduler(args)):
         print(path)
     return 0
+
+
+def _scheduler(args: argparse.Namespace) -> str | None:
+    """``--scheduler`` or ``$SWARMSTAB_SCHEDULER``, checked (``None``: the local pool)."""
+    from swarmstab.validation.runner import scheduler_address
+
+    return scheduler_address(getattr(args, "scheduler", None))
+
+
+@contextlib.contextmanager
+def _sweep_client(args: argparse.Namespace) -> Iterator[Any]:
+    """One Dask client for every experiment of a command (``None`` without a scheduler)."""
+    address = _scheduler(args)
+    if address is None:
+        yield None
+        return
+    from swarmstab.validation.runner import dask_client
+
+    with dask_client(address, args.jobs) as client:
+        yield client
+
+
+def _scheduler_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run the tasks on a Dask cluster: tcp://host:8786, or 'local' for a "
+                   "LocalCluster of --jobs workers (default: $SWARMSTAB_SCHEDULER, else the "
+                   "local process pool)")
 
 
 def _backend_option(p: argparse.ArgumentParser) -> None:
@@ -527,6 +563,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=_count("--seed", 0, 2**63 - 1), default=None,
                    help="radius: seed of the initial state")
     _backend_option(p)
+    _scheduler_option(p)
     p.set_defaults(run=_cmd_validate)
 
     p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
@@ -542,6 +579,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _backend_option(p)
+    _scheduler_option(p)
     p.set_defaults(run=_cmd_reproduce)
 
     p = sub.add_parser("report", help="build the derivation report (Markdown, HTML, figures)")
@@ -552,6 +590,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="reduced validation sizes")
     p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
                    help="parallel workers for stale results")
+    _scheduler_option(p)
     p.set_defaults(run=_cmd_report)
 
     p = sub.add_parser("bench", help="simulator speed and command start-up against baselines")
@@ -618,8 +657,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:
         _quiet_stdout()
         return EXIT_PIPE
-    except KeyboardInterrupt:
-        print(f"{name}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        detail = str(exc)
+        print(f"{name}: interrupted" + (f" ({detail})" if detail else ""), file=sys.stderr)
         return 130
     except MemoryError:
         print(f"{name}: error: out of memory (see SWARMSTAB_MEMORY_LIMIT)", file=sys.stderr)

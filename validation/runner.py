@@ -1,102 +1,274 @@
-"""Run the tasks of an experiment: in parallel, with progress, resumable.
+"""Run the tasks of an experiment: in parallel, with progress, resumable, on one machine or a
+Dask cluster.
 
-Each task has a unique ``key``; finished rows are appended to ``DIR/<experiment>.jsonl`` as
-soon as they are done, so an interrupted run resumes from the rows already written. At the
-end the rows are also written as ``<experiment>.csv`` and ``<experiment>.json`` (atomically).
+Each task's rows are committed to ``DIR/<experiment>.jsonl`` as one record the moment the task
+finishes (:mod:`swarmstab.validation.journal`), keyed by a hash of the task's full parameters
+and the code version (:func:`swarmstab.validation.provenance.task_hash`); an interrupted run
+resumes from the records already written, and a record written under other parameters is never
+taken for a current task. At the end the rows are also written as ``<experiment>.csv`` and
+``<experiment>.json`` (atomically), in task order.
+
+Where the tasks run (:func:`scheduler_address`): the local process pool (``jobs`` workers; the
+default), or a Dask cluster when ``--scheduler ADDRESS`` or ``SWARMSTAB_SCHEDULER`` names one
+(``tcp://host:8786``, or ``local`` for a ``distributed.LocalCluster`` started for the run). The
+journal, resume and the rows are the same on every backend: rows are written by this process
+as results arrive, whatever computed them.
+
+Interruption (Ctrl-C, SIGTERM): pending tasks are cancelled at once, running workers are
+stopped, finished tasks stay journaled; local workers also stop when this process dies
+(``PR_SET_PDEATHSIG`` on Linux, else a watchdog thread), so no worker outlives a killed run.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
-from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import multiprocessing
+import os
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from swarmstab.stability.outputs import write_atomic
-from swarmstab.stability.progress import ProgressBar
+from swarmstab.derivations.errors import InputError
+from swarmstab.stability.outputs import json_ready, write_atomic
+from swarmstab.stability.progress import Progress
+from swarmstab.validation.journal import Journal, Row
+from swarmstab.validation.provenance import task_hash
 
-Row = dict[str, Any]
+#: Environment variable naming the Dask scheduler (``tcp://host:port`` or ``local``).
+SCHEDULER_ENV = "SWARMSTAB_SCHEDULER"
+#: Times a task is resubmitted after its worker died (local pool and Dask alike).
+RETRIES = 2
 
 
 @dataclass(frozen=True)
 class Task:
-    """One unit of work: ``fn(**kwargs)`` returns a list of rows, each carrying ``key``."""
+    """One unit of work: ``fn(**kwargs)`` returns a list of rows; ``key`` is its label.
+
+    ``kwargs`` are the task's whole input (small: numbers and names, from which the worker
+    builds its scenario); rows come back small too.
+    """
 
     key: str
     fn: Callable[..., list[Row]]
     kwargs: dict[str, Any]
 
+    def hash(self, experiment: str) -> str:
+        """:func:`~swarmstab.validation.provenance.task_hash` of this task."""
+        return task_hash(experiment, f"{self.fn.__module__}.{self.fn.__qualname__}",
+                         self.kwargs)
+
+
+class Interrupted(KeyboardInterrupt):
+    """A sweep stopped by SIGINT or SIGTERM; finished tasks are journaled."""
+
 
 def _run(task: Task) -> list[Row]:
     rows = task.fn(**task.kwargs)
+    out = []
     for r in rows:
+        r = dict(r)
         r.setdefault("key", task.key)
-    return rows
+        out.append(json_ready(r))
+    return out
 
 
-def _load_done(path: Path) -> dict[str, list[Row]]:
-    done: dict[str, list[Row]] = {}
-    if not path.exists():
-        return done
-    for line in path.read_text().splitlines():
-        line = line.strip()
-        if not line:
-            continue
+def scheduler_address(scheduler: str | None) -> str | None:
+    """The Dask scheduler to use: ``scheduler``, else ``$SWARMSTAB_SCHEDULER``, else ``None``
+    (the local process pool)."""
+    value = scheduler if scheduler is not None else os.environ.get(SCHEDULER_ENV)
+    if value is None or value == "":
+        return None
+    if value != "local" and "://" not in value:
+        raise InputError(f"scheduler must be 'local' or an address like tcp://host:8786, got "
+                         f"{value!r}")
+    return value
+
+
+# --- local workers ------------------------------------------------------------------------------
+def _die_with_parent(parent: int) -> None:
+    """Worker initializer: end this worker when the parent process dies."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, if forked
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        if os.getppid() != parent:  # the parent died before prctl took effect
+            os._exit(1)
+        return
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+@contextlib.contextmanager
+def _interruptible() -> Iterator[None]:
+    """SIGTERM raises :class:`Interrupted` in the main thread while the sweep runs."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_term(_signum: int, _frame: object) -> None:
+        raise Interrupted("terminated")
+
+    previous = signal.signal(signal.SIGTERM, on_term)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _stop_local_workers(pool: ProcessPoolExecutor) -> None:
+    pool.shutdown(wait=False, cancel_futures=True)
+    for child in multiprocessing.active_children():
+        child.terminate()
+    for child in multiprocessing.active_children():
+        child.join(timeout=5)
+
+
+def _run_local(todo: list[tuple[str, Task]], jobs: int,
+               record: Callable[[str, Task, list[Row]], None]) -> None:
+    """The process pool: submit everything, record results as they complete; a broken pool
+    (a worker killed) is replaced and its unfinished tasks resubmitted."""
+    remaining = dict(todo)
+    tries = {h: 0 for h, _ in todo}
+    while remaining:
+        pool = ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent,
+                                   initargs=(os.getpid(),))
         try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
-            continue  # a line cut by an interruption: its task is run again
-        done.setdefault(row["key"], []).append(row)
-    return done
+            futures = {pool.submit(_run, t): h for h, t in remaining.items()}
+            pending = set(futures)
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    h = futures[fut]
+                    try:
+                        rows = fut.result()
+                    except BrokenProcessPool:
+                        tries[h] += 1
+                        if tries[h] > RETRIES:
+                            raise
+                        continue
+                    record(h, remaining.pop(h), rows)
+        except BaseException:
+            _stop_local_workers(pool)
+            raise
+        pool.shutdown(wait=True)
 
 
+# --- Dask ---------------------------------------------------------------------------------------
+@contextlib.contextmanager
+def dask_client(address: str, jobs: int) -> Iterator[Any]:
+    """A ``distributed.Client`` for ``address`` (``local``: a LocalCluster of ``jobs``
+    single-threaded worker processes, closed afterwards)."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("a Dask scheduler needs dask.distributed: pip install "
+                         "'swarmstab[cluster]'") from None
+    if address == "local":
+        with LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            yield client
+        return
+    try:
+        client = Client(address, timeout="20s")
+    except OSError as exc:
+        raise InputError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+    with client:
+        yield client
+
+
+def _run_dask(todo: list[tuple[str, Task]], client: Any,
+              record: Callable[[str, Task, list[Row]], None]) -> None:
+    """Submit every task (retried on another worker if its worker dies), record results as
+    they complete; on interruption cancel what is left."""
+    from distributed import as_completed
+
+    futures = {client.submit(_run, t, key=f"swarmstab-{h}", pure=False, retries=RETRIES): h
+               for h, t in todo}
+    tasks = dict(todo)
+    try:
+        for fut in as_completed(list(futures)):
+            h = futures[fut]
+            if h in tasks:  # each task is journaled once
+                record(h, tasks.pop(h), fut.result())
+    except BaseException:
+        client.cancel(list(futures))
+        raise
+
+
+# --- the runner ---------------------------------------------------------------------------------
 def run_tasks(name: str, tasks: Sequence[Task], out: Path | None, jobs: int = 1,
-              progress: bool | None = None) -> list[Row]:
-    """Run ``tasks`` (skipping keys already in ``out``), return all rows in task order."""
-    journal = out / f"{name}.jsonl" if out is not None else None
-    done = _load_done(journal) if journal is not None else {}
-    todo = [t for t in tasks if t.key not in done]
-    bar = ProgressBar(f"validate {name}", enabled=progress)
+              progress: bool | None = None, scheduler: str | None = None,
+              client: Any = None) -> list[Row]:
+    """Run ``tasks`` (skipping those already journaled in ``out``), return all rows in task
+    order.
+
+    ``scheduler`` (or ``$SWARMSTAB_SCHEDULER``) sends the tasks to a Dask cluster; ``client``
+    is an open ``distributed.Client`` to use instead.
+    """
+    hashes = [t.hash(name) for t in tasks]
+    if len(set(hashes)) != len(hashes):
+        raise InputError(f"{name}: two tasks have the same parameters")
+    journal = Journal(out / f"{name}.jsonl", name) if out is not None else None
+    done: dict[str, list[Row]] = {}
+    if journal is not None:
+        state = journal.read(set(hashes))
+        done = state.done
+        note = state.describe(journal.path)
+        if note:
+            print(note, file=sys.stderr)
+    todo = [(h, t) for h, t in zip(hashes, tasks, strict=True) if h not in done]
+    bar = Progress(f"{name}", enabled=progress)
     bar(len(tasks) - len(todo), len(tasks))
 
-    def record(rows: list[Row]) -> None:
-        done[rows[0]["key"] if rows else ""] = rows
+    def record(h: str, task: Task, rows: list[Row]) -> None:
+        done[h] = rows
         if journal is not None:
-            with journal.open("a") as fh:
-                for r in rows:
-                    fh.write(json.dumps(r, allow_nan=False, default=_plain) + "\n")
-        bar(len([t for t in tasks if t.key in done]), len(tasks))
+            journal.append(task.key, h, rows)
+        bar(len(done), len(tasks))
 
-    if jobs > 1 and len(todo) > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(_run, t): t for t in todo}
-            for fut in as_completed(futures):
-                rows = fut.result()
-                for r in rows:
-                    r["key"] = futures[fut].key
-                record(rows or [{"key": futures[fut].key}])
-    else:
-        for t in todo:
-            rows = _run(t)
-            record(rows or [{"key": t.key}])
-    rows = [r for t in tasks for r in done.get(t.key, []) if len(r) > 1]
+    address = scheduler_address(scheduler) if client is None else None
+    with _interruptible():
+        try:
+            if client is not None:
+                _run_dask(todo, client, record)
+            elif address is not None:
+                with dask_client(address, jobs) as c:
+                    _run_dask(todo, c, record)
+            elif jobs > 1 and len(todo) > 1:
+                _run_local(todo, jobs, record)
+            else:
+                for h, t in todo:
+                    record(h, t, _run(t))
+        except KeyboardInterrupt as exc:
+            bar.close()
+            raise Interrupted(f"{name}: interrupted after {len(done)} of {len(tasks)} tasks"
+                              + ("; rerun with the same --out to resume" if journal else "")) \
+                from exc
+    bar.close()
+    rows = [r for h in hashes for r in done[h]]
     if out is not None:
         write_atomic(out / f"{name}.json", lambda p: p.write_text(
-            json.dumps(rows, indent=1, allow_nan=False, default=_plain)))
+            json.dumps(rows, indent=1, allow_nan=False)))
         write_atomic(out / f"{name}.csv", lambda p: p.write_text(to_csv(rows)))
     return rows
-
-
-def _plain(value: object) -> object:
-    if isinstance(value, float) and value != value:
-        return None
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    return str(value)
 
 
 def to_csv(rows: list[Row]) -> str:
@@ -112,3 +284,7 @@ def to_csv(rows: list[Row]) -> str:
     for r in rows:
         w.writerow({k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in r.items()})
     return buf.getvalue()
+
+
+__all__ = ["RETRIES", "SCHEDULER_ENV", "Interrupted", "Task", "dask_client", "run_tasks",
+           "scheduler_address", "to_csv"]

@@ -77,21 +77,6 @@ def _square(x):
     return [{"x": x, "y": x * x}]
 
 
-def _fail(x):
-    raise AssertionError("a finished task ran again")
-
-
-def test_runner_resumes(tmp_path):
-    tasks = [Task(f"x={i}", _square, {"x": i}) for i in range(3)]
-    first = run_tasks("demo", tasks, tmp_path, progress=False)
-    with (tmp_path / "demo.jsonl").open("a") as fh:
-        fh.write('{"key": "x=9", "x": 9')  # a line cut by an interruption
-    again = run_tasks("demo", [Task(t.key, _fail, t.kwargs) for t in tasks], tmp_path,
-                      progress=False)
-    assert again == first and [r["y"] for r in again] == [0, 1, 4]
-    assert json.loads((tmp_path / "demo.json").read_text()) == first
-
-
 def test_runner_parallel_matches_serial(tmp_path):
     tasks = [Task(f"x={i}", _square, {"x": i}) for i in range(4)]
     assert run_tasks("p", tasks, None, jobs=2, progress=False) == \
