@@ -86,7 +86,7 @@ def _load(path: Path) -> tuple[bool, Any]:
             return True, pickle.load(fh)
     except FileNotFoundError:
         return False, None
-    except Exception:
+    except Exception:  # a damaged or incompatible entry is derived again
         return False, None
 
 

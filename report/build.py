@@ -38,6 +38,7 @@ from swarmstab.report import cache
 from swarmstab.report.render import (
     Block,
     Code,
+    Contents,
     Figure,
     Heading,
     Math,
@@ -51,10 +52,10 @@ from swarmstab.stability.outputs import write_atomic
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
 EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
-               "sensor-range")
+               "sensor-range", "encounters")
 
 
-def _g(x: float, digits: int = 4) -> str:
+def _g(x: float | None, digits: int = 4) -> str:
     """A number as text, rounded for byte-stable output."""
     if x is None:
         return "-"
@@ -111,20 +112,27 @@ def relative_section() -> list[Block]:
 
 
 def errata_section() -> list[Block]:
-    rows = []
+    from swarmstab.derivations.plaintext import latex_to_text
+
+    rows, classes = [], []
     for e in derive_errata():
         printed = f"${e.printed}$" if "\\" in e.printed or "^" in e.printed else e.printed
         derived = f"${e.derived}$" if e.derived.count("\\") > 1 else e.derived
-        rows.append((e.equation, e.verdict, printed, derived, e.consequence, e.evidence))
+        rows.append((e.equation, e.verdict, printed, derived, latex_to_text(e.consequence),
+                     latex_to_text(e.evidence)))
+        classes.append({"error": "bad", "agrees": "good"}.get(e.verdict, ""))
     counts = {v: sum(1 for e in derive_errata() if e.verdict == v)
               for v in ("agrees", "typo", "error", "ambiguous")}
     return [
         Heading(2, "3. The paper's printed equations against the derivation"),
-        Para("Each item: verdict, what is printed, what is derived, the consequence and the "
-             "evidence (all computed in `derivations/errata.py`). Counts: "
+        Para("Each item gives the verdict, what is printed, what is derived, the consequence "
+             "and the evidence, all computed in `derivations/errata.py`; long expressions are "
+             "folded (click to open). Counts: "
              + ", ".join(f"{v} {c}" for v, c in counts.items()) + "."),
-        Table(("equation", "verdict", "printed", "derived", "consequence", "evidence"),
-              tuple(rows)),
+        Table(("item", "verdict", "printed", "derived", "consequence", "evidence"),
+              tuple(rows), caption="Table 3.1. The paper's equations and claims against the "
+              "derivation (green: agrees, red: error).", widths=(7, 6, 20, 20, 24, 23),
+              classes=tuple(classes)),
         Code("swarmstab errata --json"),
     ]
 
@@ -195,32 +203,49 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
     eig, rad, cen, nu = res["eigen"], res["radius"], res["census"], res["nuav"]
     orders = observed_orders(eig)
+    settled = [r for r in rad if r["outcome"] != "unsettled"]
+    worst = max((r["rel_error"] for r in settled), default=None)
     out: list[Block] = [
         Heading(2, "6. Validation: derivation against the nonlinear simulator"),
+        Para("The simulator integrates inertial UAV states; it never integrates the relative "
+             "equations, so agreement below is not circular."),
         Heading(3, "6.1 Eigenvalues fitted from the inertial simulation"),
+        Para("Two UAVs are started near the circular equilibrium, perturbed by epsilon along a "
+             "fixed direction; the eigenvalues fitted from the simulated relative coordinates "
+             "(dynamic mode decomposition) are compared with the derived ones. The error falls "
+             f"with order {_g(orders['order_in_epsilon'], 3)} in epsilon (the nonlinear terms) "
+             f"and {_g(orders['order_in_dt'], 3)} in dt (RK4)."),
         Table(("epsilon", "dt (s)", "max relative eigenvalue error"),
-              tuple((_g(r["epsilon"]), _g(r["dt"]), _g(r["rel_error"], 3)) for r in eig)),
-        Para(f"Observed order in epsilon {_g(orders['order_in_epsilon'], 3)}, in dt "
-             f"{_g(orders['order_in_dt'], 3)}."),
+              tuple((_g(r["epsilon"]), _g(r["dt"]), _g(r["rel_error"], 3)) for r in eig),
+              caption="Table 6.1. Fitted against derived eigenvalues (V = 20 m/s, k = 1)."),
         Heading(3, "6.2 Steady-circle radius"),
-        Table(("n", "dims", "V", "k", "measured", "derived", "rel. error", "paper (4.3)",
-               "outcome"),
+        Para(f"{len(settled)} of {len(rad)} runs settle on one circle; there the measured "
+             "radius matches the derived 2V^2/(k pi w_c) to a relative error of at most "
+             f"{_g(worst, 2)}. The paper's section 4.3 value is n times larger."),
+        Table(("n", "dims", "V (m/s)", "k", "measured (m)", "derived (m)", "rel. error",
+               "paper (4.3) (m)", "outcome"),
               tuple((str(r["n"]), str(r["dims"]), _g(r["speed"]), _g(r["gain"]),
                      _g(r["measured_radius"], 7), _g(r["predicted_radius"], 7),
                      _g(r["rel_error"], 2), _g(r["paper_value"], 5), r["outcome"])
-                    for r in rad)),
+                    for r in rad),
+              caption="Table 6.2. Radius of the steady circle of n UAVs under cohesion."),
         Heading(3, "6.3 Outcome census (cohesion alone)"),
-        Table(("n", "outcome", "count", "fraction [95% CI]"),
-              tuple((str(r["n"]), r["outcome"], str(r["count"]),
+        Para("Random starts of n UAVs under cohesion alone, classified after the horizon. The "
+             "paper says all settle on one circle; the fractions with 95 % Wilson intervals "
+             "say how often."),
+        Table(("n", "outcome", "runs", "fraction [95% CI]"),
+              tuple((str(r["n"]), r["outcome"], f"{r['count']} of {r['seeds']}",
                      f"{_g(r['fraction'], 3)} [{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]")
-                    for r in cen)),
+                    for r in cen),
+              caption="Table 6.3. Where n UAVs under cohesion end up."),
         Heading(3, "6.4 n-UAV spectrum in the rotating frame"),
-        Table(("n", "zero modes", "translation modes", "max Re (other)",
+        Table(("n", "zero modes", "translation modes", "max Re, other (1/s)",
                "contains the two-UAV spectrum", "extra eigenvalues"),
               tuple((str(r["n"]), str(r["zero_modes"]), str(r["translation_modes"]),
                      _g(r["max_real_nonneutral"]), str(r["contains_two_uav_spectrum"]),
                      "; ".join(f"{_g(a)} ± {_g(b)}i" for a, b in r["extra_eigenvalues"]))
-                    for r in nu)),
+                    for r in nu),
+              caption="Table 6.4. Linearisation of n UAVs on the steady polygon."),
         Code("swarmstab validate all --out DIR --jobs 2"),
     ]
     figs = _validation_figures(res, fig_dir)
@@ -236,54 +261,145 @@ def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
     made = []
     p = fig_dir / "eigen_convergence.svg"
     write_atomic(p, lambda t: plot_convergence(t, res["eigen"]))
-    made.append((p, "Eigenvalue error against epsilon and dt"))
+    made.append((p, "Figure 6.1. Eigenvalue error against the perturbation epsilon and the "
+                 "step dt."))
     loci = {"k": eigen_locus("k", np.linspace(0.2, 3.0, 8)),
             "V2": eigen_locus("V2", np.linspace(5.0, 60.0, 12)),
             "eta_max": eigen_locus("eta_max", np.linspace(0.2, 3.0, 8))}
     p = fig_dir / "eigen_loci.svg"
-    write_atomic(p, lambda t: plot_loci(t, loci))
-    made.append((p, "Eigenvalue loci (V = 20, k = 1)"))
+    write_atomic(p, lambda t: plot_loci(t, loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad,"
+                                        " w_c = 1"))
+    made.append((p, "Figure 6.2. Real parts of the two-UAV eigenvalues along k, the speed V2 "
+                 "of UAV 2 and the load-factor limit eta_max (V = 20 m/s, k = 1)."))
     p = fig_dir / "census.svg"
     write_atomic(p, lambda t: plot_census(t, res["census"]))
-    made.append((p, "Outcome census"))
+    made.append((p, "Figure 6.3. Outcome census with 95 % intervals."))
     return made
 
 
-def reproduction_section(res: dict) -> list[Block]:
-    t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
+def _claim_measured(c: dict) -> str:
+    if c["measured"] is None:
+        return "none"
+    text = _g(c["measured"], 3)
+    if c.get("interval"):
+        lo, hi = c["interval"]
+        text += f" [95% CI {_g(lo, 2)}, {_g(hi, 2)}]"
+    return text
+
+
+def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
+    from swarmstab.stability.plotting import plot_table1_grid
     from swarmstab.validation.reproduce import claims_summary
 
+    t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
     claims = claims_summary(res)
+    agree1 = sum(1 for r in t1 if r["agree"])
+    agree2 = sum(1 for r in t2 if r["agree"])
+    grid = fig_dir / "table1_grid.svg"
+    write_atomic(grid, lambda t: plot_table1_grid(t, t1))
     return [
         Heading(2, "7. Reproduction of section 5, ours against the paper"),
-        Table(("Z_D (m)", "scheme", "ours", "paper", "agree", "C / CA / GCA"),
+        Para("Each cell is a Monte Carlo batch of seeded runs of the paper's 3D setting; the "
+             "parameters the paper does not state are those of the presets "
+             "(`swarmstab.stability.scenario`). Sizes of this build: Table 1 "
+             f"{cache.describe_sizes('table1', t1)}, Table 2 {cache.describe_sizes('table2', t2)}"
+             f", Figure 14 {cache.describe_sizes('fig14', f14)}, sensor range "
+             f"{cache.describe_sizes('sensor-range', sr)}."),
+        Heading(3, "7.1 Table 1: group-wise collision avoidance against Z_D"),
+        Para(f"Our class (the majority of the runs; a tie goes to the worse class) agrees with "
+             f"the paper's in {agree1} of {len(t1)} cells. C: a collision between groups; CA: "
+             "avoided, but a UAV left its group (farther than the structure radius from its "
+             "centroid); GCA: group-wise avoidance."),
+        Figure("figures/table1_grid.svg", "Figure 7.1. Table 1 as a grid: ours (each cell "
+               "split into the fractions of runs ending C, CA and GCA) beside the paper's; "
+               "disagreeing cells are outlined and crossed."),
+        Table(("Z_D (m)", "scheme", "ours", "paper", "agree", "fraction C / CA / GCA", "runs"),
               tuple((_g(r["z_offset"]), str(r["scheme"]), r["ours"], r["paper"],
                      "yes" if r["agree"] else "no",
                      f"{_g(r['fraction_C'], 2)} / {_g(r['fraction_CA'], 2)} / "
-                     f"{_g(r['fraction_GCA'], 2)}") for r in t1)),
-        Table(("method", "sigma (m)", "success [95% CI]", "ours", "paper"),
+                     f"{_g(r['fraction_GCA'], 2)}", str(r["seeds"])) for r in t1),
+              caption="Table 7.1. Table 1, cell by cell.",
+              classes=tuple("good" if r["agree"] else "bad" for r in t1)),
+        Heading(3, "7.2 Table 2: position noise"),
+        Para(f"Success: the closest approach between groups stays above 20 m and every group's "
+             f"C_max below the sensor range. Ours (success in at least half of the runs) "
+             f"agrees with the paper in {agree2} of {len(t2)} cells."),
+        Table(("method", "sigma (m)", "success [95% CI]", "ours", "paper",
+               "collision-free runs", "runs"),
               tuple((r["method"], _g(r["sigma"]), f"{_g(r['success_fraction'], 2)} "
-                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]", r["ours"], r["paper"])
-                    for r in t2)),
-        Table(("w_c", "w_d", "w_h", "flock size (m)"),
-              tuple((_g(r["w_c"]), _g(r["w_d"]), _g(r["w_h"]), _g(r["flock_size"], 4))
-                    for r in f14)),
-        Table(("method", "rho (m)", "success [95% CI]"),
+                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]", r["ours"], r["paper"],
+                     _g(r["collision_free_fraction"], 2), str(r["seeds"])) for r in t2),
+              caption="Table 7.2. Table 2, cell by cell.",
+              classes=tuple("good" if r["agree"] else "bad" for r in t2)),
+        Heading(3, "7.3 Figure 14: flock size against the weights"),
+        Para("One group without aliens; the flock size is the mean distance of its UAVs from "
+             "its centroid over the second half of the run."),
+        Table(("w_c", "w_d", "w_h", "flock size (m)", "std over runs (m)"),
+              tuple((_g(r["w_c"]), _g(r["w_d"]), _g(r["w_h"]), _g(r["flock_size"], 4),
+                     _g(r["flock_size_std"], 3)) for r in f14),
+              caption="Table 7.3. Flock size against w_c, w_d and w_h."),
+        Heading(3, "7.4 Sensor range"),
+        Para("GCA: success is the Table 1 class GCA (Scheme 3, Z_D = 20 m); ICA: success is no "
+             "collision between groups."),
+        Table(("method", "rho (m)", "success [95% CI]", "mean max heading deviation (deg)"),
               tuple((r["method"], _g(r["rho"]), f"{_g(r['success_fraction'], 2)} "
-                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]") for r in sr)),
-        Table(("claim", "holds", "measured", "criterion"),
-              tuple((c["claim"], str(c["holds"]), _g(c["measured"]), c["criterion"])
-                    for c in claims)),
-        Para("These are the report's reduced sizes (3 seeds per cell); the full Monte Carlo "
-             "(20 seeds per cell) is `swarmstab reproduce all --out DIR --jobs 2`."),
-        Code("swarmstab reproduce all --quick --out DIR"),
+                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]",
+                     _g(r["mean_heading_deviation_deg"], 3)) for r in sr),
+              caption="Table 7.4. Success against the decision sensor range."),
+        Heading(3, "7.5 The paper's quantitative claims"),
+        Table(("claim (as printed)", "measured", "criterion", "verdict"),
+              tuple((c["source"], _claim_measured(c), c["criterion"],
+                     "holds" if c["holds"] else "does not hold") for c in claims),
+              caption="Table 7.5. Each quantitative claim of the prose, measured.",
+              widths=(40, 18, 27, 15),
+              classes=tuple("good" if c["holds"] else "bad" for c in claims)),
+        Code("swarmstab reproduce all --out DIR --jobs 2"),
     ]
+
+
+def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
+    """The paper's trajectory figures, ours: each with the paper's caption and our verdict."""
+    from swarmstab.stability.plotting import plot_simulation
+    from swarmstab.stability.simulate import simulate
+    from swarmstab.validation import paper_data
+    from swarmstab.validation.reproduce import trajectory_cases
+
+    cases = trajectory_cases()
+    figures = paper_data.figures()
+    agree = sum(1 for r in rows if r["agree"])
+    out: list[Block] = [
+        Heading(2, "8. Encounters: the paper's trajectory figures, ours"),
+        Para("Each figure is one run of our simulator with the seed of its scenario: "
+             "trajectories from the start (circles) to the end (arrows along the heading), "
+             "C_max and the closest approach between groups, and the within-group D_min on an "
+             "axis of its own. Under each: the paper's caption, what its prose says happens, "
+             f"and what happens in ours. Agreement: {agree} of {len(rows)}."),
+    ]
+    for number, r in enumerate(rows, start=1):
+        name = r["case"]
+        path = fig_dir / f"encounter_{name}.svg"
+        write_atomic(path, functools.partial(plot_simulation, simulate(cases[name])))
+        verdict = "agrees" if r["agree"] else "differs"
+        measures = (f"D_min within groups {_g(r['d_min_within'], 3)} m"
+                    + (f", closest approach between groups {_g(r['closest_between'], 3)} m"
+                       if r["closest_between"] is not None else "")
+                    + f", C_max {_g(r['c_max'], 3)} m, {r['collisions_between']} collisions "
+                    f"between groups")
+        out += [
+            Heading(3, f"8.{number} {r['figure']} ({name})"),
+            Figure(f"figures/{path.name}",
+                   f"{figures[name]['caption']} Paper: {r['expected']} "
+                   f"({figures[name]['source']}). Ours (seed {r['seed']}, "
+                   f"{_g(r['horizon'])} s): {r['ours']}; {measures}. Verdict: {verdict}."),
+        ]
+    out.append(Code("swarmstab reproduce encounters --out DIR"))
+    return out
 
 
 def readings_section() -> list[Block]:
     rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
     return [
-        Heading(2, "8. Readings chosen for each ambiguity"),
+        Heading(2, "9. Readings chosen for each ambiguity"),
         Table(("item", "our reading"), rows),
         Para("Simulator choices where the paper is silent are documented on the fields of "
              "`swarmstab.stability.scenario.Scenario` (gain, group sizes, spread, collision "
@@ -320,14 +436,21 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
     results = {name: cache.load_or_compute(name, quick, jobs, scheduler)[0]
                for name in EXPERIMENTS}
     version = cache.code_version()
+    sizes = "; ".join(f"{name} {cache.describe_sizes(name, rows)}"
+                      for name, rows in results.items())
     blocks: list[Block] = [
         Heading(1, TITLE),
         Para("Built from the code by `swarmstab report`; every equation is `sympy.latex` of a "
              "derived object and every number comes from a result row. Code version "
              f"{version}" + (QUICK_MARK if quick else ".")),
+        Para(("This is a quick build: every experiment runs at reduced size, so its numbers "
+              "say little; `swarmstab report` builds the full one. " if quick else "")
+             + f"Result sizes: {sizes}."),
+        Contents(),
         *model_section(), *relative_section(), *errata_section(), *linear_section(),
-        *nuav_section(), *validation_section(results, fig_dir), *reproduction_section(results),
-        *readings_section(),
+        *nuav_section(), *validation_section(results, fig_dir),
+        *reproduction_section(results, fig_dir),
+        *encounters_section(results["encounters"], fig_dir), *readings_section(),
     ]
     (out_dir / "derivation.md").write_text(to_markdown(blocks), encoding="utf-8")
     (out_dir / "derivation.html").write_text(to_html(blocks, out_dir, TITLE), encoding="utf-8")

@@ -24,30 +24,38 @@ ROOT = Path(__file__).resolve().parent.parent
 def experiment_tasks(name: str, quick: bool) -> list[Task]:
     """The tasks of a report experiment at the report's sizes.
 
-    The full report uses the quick validation/reproduction sizes (the full Monte Carlo stays
-    with ``swarmstab validate`` / ``swarmstab reproduce``) and the full eigenvalue and n-UAV
-    experiments; ``--quick`` keeps a subset of each, sized to build in under a minute here.
+    The full report carries the full Monte Carlo: every validation experiment and every
+    reproduction at the sizes of ``swarmstab validate`` / ``swarmstab reproduce`` (20 seeds per
+    cell, all 33 Table 1 and all 10 Table 2 cells). ``--quick`` keeps a subset of each, sized to
+    build in under a minute; its report says which (:func:`describe_sizes`).
     """
     if name == "eigen":
         tasks = eigen_fit.tasks(quick=quick)
         return [t for t in tasks if t.kwargs["epsilon"] != 3e-2] if quick else tasks
     if name == "radius":
-        tasks = radius.tasks(quick=True)
+        tasks = radius.tasks(quick=quick)
         return [t for t in tasks if t.kwargs["dims"] == 2 and t.kwargs["n_uavs"] <= 3] \
             if quick else tasks
     if name == "census":
         return [Task(t.key + ",report-quick", t.fn, {**t.kwargs, "seeds": 6, "horizon": 300.0})
                 for t in census.tasks(quick=True) if t.kwargs["n_uavs"] == 3] if quick \
-            else census.tasks(quick=True)
+            else census.tasks(quick=False)
     if name == "nuav":
         return nuav.tasks(quick=quick)
-    tasks = reproduce.tasks(name, quick=True, seeds=2 if quick else None)
     if not quick:
-        return tasks
+        return reproduce.tasks(name, quick=False)
+    tasks = reproduce.tasks(name, quick=True, seeds=2)
     keep = {"table1": lambda k: k.get("z_offset") == 25.0,
             "table2": lambda k: k.get("sigma") == 0.0,
             "sensor-range": lambda k: k.get("rho") == 600.0}.get(name, lambda k: True)
     return [t for t in tasks if keep(t.kwargs)]
+
+
+def describe_sizes(name: str, rows: list[Row]) -> str:
+    """The size of an experiment's result as a phrase, computed from its rows."""
+    seeds = sorted({int(r["seeds"]) for r in rows if "seeds" in r})
+    per = f", {'/'.join(str(s) for s in seeds)} seeds per cell" if seeds else ""
+    return f"{len(rows)} rows{per}"
 
 
 def in_checkout() -> bool:

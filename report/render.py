@@ -1,11 +1,18 @@
-"""A tiny document model rendered twice: GitHub Markdown (``$$`` math) and self-contained
-HTML (MathML via latex2mathml, SVG figures inlined)."""
+"""A small document model rendered twice: GitHub Markdown (``$$`` math) and one self-contained
+HTML page (MathML via latex2mathml, SVG figures inlined, no network).
+
+The HTML is laid out for a reader: a table of contents with anchors, captions on every table
+and figure, inline code as ``<code>``, long expressions folded into ``<details>``, wide tables
+that wrap instead of scrolling the page, matrix brackets drawn by CSS (so they stretch without
+a math font), display equations that scroll sideways only when they must (never vertically),
+and print rules that keep figures and table rows whole.
+"""
 
 from __future__ import annotations
 
 import html
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import latex2mathml.converter
@@ -15,11 +22,12 @@ import latex2mathml.converter
 class Heading:
     level: int
     text: str
+    anchor: str = ""  # derived from the text when empty
 
 
 @dataclass(frozen=True)
 class Para:
-    text: str  # may hold inline math $...$
+    text: str  # may hold inline math $...$ and inline code `...`
 
 
 @dataclass(frozen=True)
@@ -31,6 +39,11 @@ class Math:
 class Table:
     header: tuple[str, ...]
     rows: tuple[tuple[str, ...], ...]
+    caption: str = ""
+    #: per column: a relative width (HTML ``<col>``), or 0 for automatic
+    widths: tuple[int, ...] = ()
+    #: per row: a CSS class for the HTML (``good``, ``bad`` ...), or ""
+    classes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -44,30 +57,77 @@ class Code:
     text: str
 
 
-Block = Heading | Para | Math | Table | Figure | Code
-_INLINE = re.compile(r"\$([^$]+)\$")
+@dataclass(frozen=True)
+class Contents:
+    """The table of contents: every level-2 heading of the document, linked."""
+
+    levels: tuple[int, ...] = field(default=(2,))
+
+
+Block = Heading | Para | Math | Table | Figure | Code | Contents
+_INLINE = re.compile(r"\$([^$]+)\$|`([^`]+)`")
+#: LaTeX longer than this in a table cell is folded into ``<details>`` in the HTML.
+FOLD_LENGTH = 160
+
+
+def anchor_of(h: Heading) -> str:
+    """The HTML id (and GitHub anchor) of a heading."""
+    if h.anchor:
+        return h.anchor
+    text = re.sub(r"[^\w\s-]", "", h.text.lower())
+    return re.sub(r"\s+", "-", text.strip())
+
+
+def _brackets(mathml: str) -> str:
+    """Draw matrix brackets with CSS: a fence pair around an ``mtable`` becomes a class on
+    the table (``bmatrix`` for ``[ ]``, ``pmatrix`` for ``( )``)."""
+    for open_, close, cls in (("[", "]", "bmatrix"), ("(", ")", "pmatrix")):
+        mathml = re.sub(
+            r'<mo stretchy="true" fence="true" form="prefix">' + re.escape(open_)
+            + r"</mo><mtable>(.*?)</mtable>"
+            + r'<mo stretchy="true" fence="true" form="postfix">' + re.escape(close) + "</mo>",
+            f'<mtable class="{cls}">\\1</mtable>', mathml, flags=re.S)
+    return mathml
 
 
 def _mathml(latex: str, display: bool) -> str:
     try:
         out = latex2mathml.converter.convert(latex, display="block" if display else "inline")
-    except Exception:
+    except Exception:  # a formula the converter cannot read stays as source
         return f"<code>{html.escape(latex)}</code>"
-    return out
+    return _brackets(out)
 
 
 def _inline_html(text: str) -> str:
     parts, last = [], 0
     for m in _INLINE.finditer(text):
         parts.append(html.escape(text[last:m.start()]))
-        parts.append(_mathml(m.group(1), display=False))
+        if m.group(1) is not None:
+            parts.append(_mathml(m.group(1), display=False))
+        else:
+            parts.append(f"<code>{html.escape(m.group(2))}</code>")
         last = m.end()
     parts.append(html.escape(text[last:]))
     return "".join(parts)
 
 
+def _cell_html(text: str) -> str:
+    """A table cell; long LaTeX folds into ``<details>`` with a plain-text summary."""
+    latex = "".join(m.group(1) or "" for m in _INLINE.finditer(text))
+    if len(latex) > FOLD_LENGTH:
+        words = re.sub(r"\$[^$]*\$", "…", text).strip()
+        summary = words if words and words != "…" else "expression"
+        return (f"<details><summary>{html.escape(summary[:60])} "
+                f"({len(latex)} characters of LaTeX)</summary>{_inline_html(text)}</details>")
+    return _inline_html(text)
+
+
 def _md_cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
+
+
+def _headings(blocks: list[Block], levels: tuple[int, ...]) -> list[Heading]:
+    return [b for b in blocks if isinstance(b, Heading) and b.level in levels]
 
 
 def to_markdown(blocks: list[Block]) -> str:
@@ -76,15 +136,19 @@ def to_markdown(blocks: list[Block]) -> str:
     for b in blocks:
         if isinstance(b, Heading):
             out.append("#" * b.level + " " + b.text)
+        elif isinstance(b, Contents):
+            out.append("\n".join(f"- [{h.text}](#{anchor_of(h)})"
+                                 for h in _headings(blocks, b.levels)))
         elif isinstance(b, Para):
             out.append(b.text)
         elif isinstance(b, Math):
             out.append("$$\n" + b.latex + "\n$$")
         elif isinstance(b, Table):
-            out.append("| " + " | ".join(_md_cell(h) for h in b.header) + " |\n|"
-                       + "---|" * len(b.header) + "\n"
-                       + "\n".join("| " + " | ".join(_md_cell(c) for c in r) + " |"
-                                   for r in b.rows))
+            lines = [f"*{b.caption}*", ""] if b.caption else []
+            lines.append("| " + " | ".join(_md_cell(h) for h in b.header) + " |")
+            lines.append("|" + "---|" * len(b.header))
+            lines += ["| " + " | ".join(_md_cell(c) for c in r) + " |" for r in b.rows]
+            out.append("\n".join(lines))
         elif isinstance(b, Figure):
             out.append(f"![{b.caption}]({b.path})\n\n*{b.caption}*")
         elif isinstance(b, Code):
@@ -92,32 +156,96 @@ def to_markdown(blocks: list[Block]) -> str:
     return "\n\n".join(out) + "\n"
 
 
+STYLE = """
+:root{--ink:#1d1f23;--rule:#c9ccd1;--soft:#f4f5f7;--good:#e3f4e1;--bad:#fbe3e1}
+*{box-sizing:border-box}
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,"DejaVu Sans",sans-serif;
+ color:var(--ink);max-width:72rem;margin:0 auto;padding:1rem 1.5rem;line-height:1.45}
+h1,h2,h3{line-height:1.2}h2{border-bottom:1px solid var(--rule);padding-bottom:.2em;
+ margin-top:2.2em}
+math{font-family:"STIX Two Math","Latin Modern Math","DejaVu Math TeX Gyre","Cambria Math",
+ math}
+.math{overflow-x:auto;overflow-y:hidden;padding:.3em 0}
+.math math{min-width:min-content}
+code{font-family:ui-monospace,"DejaVu Sans Mono",monospace;font-size:.92em;
+ background:var(--soft);padding:0 .25em;border-radius:3px}
+pre{background:var(--soft);padding:.6em .8em;border-radius:4px;overflow-x:auto}
+pre code{background:none;padding:0}
+table{border-collapse:collapse;font-size:.9rem;margin:.4em 0 1.2em;width:100%;
+ table-layout:fixed}
+table.auto{table-layout:auto;width:auto;max-width:100%}
+caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}
+td,th{border:1px solid var(--rule);padding:3px 6px;vertical-align:top;
+ overflow-wrap:anywhere}
+th{background:var(--soft);text-align:left}
+td math{max-width:100%;overflow-x:auto}
+tr.good td{background:var(--good)}tr.bad td{background:var(--bad)}
+details summary{cursor:pointer;color:#35507a}
+figure{margin:1em 0;break-inside:avoid;page-break-inside:avoid}
+figure svg{max-width:100%;height:auto}
+figcaption{font-size:.9rem;color:#444}
+nav.toc{background:var(--soft);padding:.5em 1em;border-radius:4px}
+nav.toc ol{margin:.2em 0}
+mtable.bmatrix,mtable.pmatrix{display:inline-table;width:auto;padding:.15em .55em;
+ background-repeat:no-repeat}
+mtable.bmatrix{background-image:linear-gradient(currentColor,currentColor),
+ linear-gradient(currentColor,currentColor),linear-gradient(currentColor,currentColor),
+ linear-gradient(currentColor,currentColor),linear-gradient(currentColor,currentColor),
+ linear-gradient(currentColor,currentColor);
+ background-size:1.5px 100%,1.5px 100%,.4em 1.5px,.4em 1.5px,.4em 1.5px,.4em 1.5px;
+ background-position:left top,right top,left top,left bottom,right top,right bottom}
+mtable.pmatrix{border-left:1.5px solid;border-right:1.5px solid;border-radius:.7em/50%}
+@media print{body{max-width:none;padding:0;font-size:10pt}nav.toc{display:none}
+ .math{overflow:visible}details{display:block}details>*{display:block}
+ tr,figure,table{break-inside:avoid;page-break-inside:avoid}
+ a{color:inherit;text-decoration:none}}
+"""
+
+
 def to_html(blocks: list[Block], root: Path, title: str) -> str:
     """One self-contained HTML page: MathML math, inline SVG figures, no network."""
     body: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
-            body.append(f"<h{b.level}>{html.escape(b.text)}</h{b.level}>")
+            body.append(f"<h{b.level} id='{anchor_of(b)}'>{html.escape(b.text)}</h{b.level}>")
+        elif isinstance(b, Contents):
+            items = "".join(f"<li><a href='#{anchor_of(h)}'>{html.escape(h.text)}</a></li>"
+                            for h in _headings(blocks, b.levels))
+            body.append(f"<nav class='toc'><strong>Contents</strong><ol>{items}</ol></nav>")
         elif isinstance(b, Para):
             body.append(f"<p>{_inline_html(b.text)}</p>")
         elif isinstance(b, Math):
             body.append(f"<div class='math'>{_mathml(b.latex, display=True)}</div>")
         elif isinstance(b, Table):
+            cols = ""
+            if b.widths:
+                total = sum(b.widths)
+                cols = "<colgroup>" + "".join(
+                    f"<col style='width:{100 * w / total:.1f}%'>" if w else "<col>"
+                    for w in b.widths) + "</colgroup>"
+            caption = f"<caption>{_inline_html(b.caption)}</caption>" if b.caption else ""
             head = "".join(f"<th>{_inline_html(h)}</th>" for h in b.header)
-            rows = "".join("<tr>" + "".join(f"<td>{_inline_html(c)}</td>" for c in r)
-                           + "</tr>" for r in b.rows)
-            body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+            rows = []
+            for k, r in enumerate(b.rows):
+                cls = b.classes[k] if k < len(b.classes) and b.classes[k] else ""
+                attr = f" class='{cls}'" if cls else ""
+                rows.append(f"<tr{attr}>" + "".join(f"<td>{_cell_html(c)}</td>" for c in r)
+                            + "</tr>")
+            layout = "" if b.widths else " class='auto'"
+            body.append(f"<table{layout}>{caption}{cols}<thead><tr>{head}</tr></thead>"
+                        f"<tbody>{''.join(rows)}</tbody></table>")
         elif isinstance(b, Figure):
             svg = (root / b.path).read_text()
             svg = svg[svg.index("<svg"):]  # drop the XML prolog and doctype
-            body.append(f"<figure>{svg}<figcaption>{html.escape(b.caption)}</figcaption>"
+            body.append(f"<figure>{svg}<figcaption>{_inline_html(b.caption)}</figcaption>"
                         "</figure>")
         elif isinstance(b, Code):
             body.append(f"<pre><code>{html.escape(b.text)}</code></pre>")
-    style = ("body{font-family:sans-serif;max-width:70em;margin:auto;padding:1em}"
-             "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #bbb;"
-             "padding:2px 6px;vertical-align:top}figure svg{max-width:100%;height:auto}"
-             ".math{overflow-x:auto}")
     return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
-            f"<title>{html.escape(title)}</title><style>{style}</style></head><body>\n"
+            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>\n"
             + "\n".join(body) + "\n</body></html>\n")
+
+
+__all__ = ["Block", "Code", "Contents", "Figure", "Heading", "Math", "Para", "Table",
+           "anchor_of", "to_html", "to_markdown"]

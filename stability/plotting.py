@@ -162,14 +162,18 @@ def plot_overlay(path: Path, t: np.ndarray, nonlinear: np.ndarray, linear: np.nd
 
 
 def plot_convergence(path: Path, rows: list[dict]) -> None:
-    """Eigenvalue error against epsilon and against dt (log-log)."""
+    """Eigenvalue error against epsilon and against dt (log-log), one labelled tick per
+    sampled value."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     e = sorted((r["epsilon"], r["rel_error"]) for r in rows if r["dt"] == 0.05)
     d = sorted((r["dt"], r["rel_error"]) for r in rows if r["epsilon"] == 1e-5)
-    for ax, pts, label in ((axes[0], e, "epsilon"), (axes[1], d, "dt (s)")):
+    for ax, pts, label in ((axes[0], e, "perturbation epsilon"), (axes[1], d, "dt (s)")):
         if pts:
-            ax.loglog(*zip(*pts, strict=True), "o-")
+            xs, ys = zip(*pts, strict=True)
+            ax.loglog(xs, ys, "o-")
+            ax.set_xticks(xs, labels=[f"{x:g}" for x in xs])
+            ax.minorticks_off()
         ax.set(xlabel=label, ylabel="max relative eigenvalue error")
     fig.tight_layout()
     _save(fig, path)
@@ -192,23 +196,75 @@ def plot_radius(path: Path, rows: list[dict]) -> None:
 
 
 def plot_census(path: Path, rows: list[dict]) -> None:
-    """Outcome fractions per n with 95 % intervals."""
+    """Outcome fractions per n with 95 % Wilson intervals; an outcome never seen is drawn as
+    an empty bar up to its interval's upper end, labelled 0."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
     outcomes = sorted({r["outcome"] for r in rows})
     ns = sorted({r["n"] for r in rows})
     width = 0.8 / max(1, len(outcomes))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for j, outcome in enumerate(outcomes):
         sel = {r["n"]: r for r in rows if r["outcome"] == outcome}
         x = np.arange(len(ns)) + j * width
-        f = np.array([sel[m]["fraction"] for m in ns])
-        lo = f - np.array([sel[m]["ci_low"] for m in ns])
-        hi = np.array([sel[m]["ci_high"] for m in ns]) - f
-        ax.bar(x, f, width, yerr=[lo, hi], capsize=3, label=outcome)
+        f = np.array([sel[m]["fraction"] if m in sel else 0.0 for m in ns])
+        lo = np.array([sel[m]["ci_low"] if m in sel else 0.0 for m in ns])
+        hi = np.array([sel[m]["ci_high"] if m in sel else 0.0 for m in ns])
+        c = colours[j % len(colours)]
+        seen = f > 0
+        ax.bar(x[seen], f[seen], width, yerr=[f[seen] - lo[seen], hi[seen] - f[seen]],
+               capsize=3, color=c)
+        ax.bar(x[~seen], hi[~seen], width, fill=False, edgecolor=c, hatch="//", lw=0.8)
+        for xi, h in zip(x[~seen], hi[~seen], strict=True):
+            ax.text(xi, h + 0.01, "0", ha="center", va="bottom", fontsize=7, color=c)
     ax.set_xticks(np.arange(len(ns)) + 0.4 - width / 2, [str(m) for m in ns])
-    ax.set(xlabel="n", ylabel="fraction of runs", ylim=(0, 1.05))
-    ax.legend(fontsize=8)
+    ax.set(xlabel="number of UAVs n", ylabel="fraction of runs", ylim=(0, 1.08),
+           title="hatched: never seen (bar up to the 95 % upper bound)")
+    from matplotlib.patches import Patch
+
+    ax.legend(handles=[Patch(color=colours[j % len(colours)], label=o)
+                       for j, o in enumerate(outcomes)], fontsize=8)
     fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_table1_grid(path: Path, rows: list[dict]) -> None:
+    """Table 1 as a grid, Z_D by scheme: ours (each cell split into the fractions of runs
+    that end C, CA and GCA) beside the paper's class; cells where the majority differs from
+    the paper are outlined in black and marked with a cross."""
+    plt = _pyplot()
+    colour = {"C": "#d9534f", "CA": "#f0ad4e", "GCA": "#5cb85c"}
+    zs = sorted({r["z_offset"] for r in rows})
+    schemes = sorted({r["scheme"] for r in rows})
+    fig, axes = plt.subplots(1, 2, figsize=(8.5, 0.42 * len(zs) + 1.8), sharey=True)
+    for ax, whose in zip(axes, ("ours", "paper"), strict=True):
+        for r in rows:
+            x, y = schemes.index(r["scheme"]), zs.index(r["z_offset"])
+            if whose == "paper":
+                ax.add_patch(plt.Rectangle((x, y), 1, 1, color=colour[r["paper"]], lw=0))
+                ax.text(x + 0.5, y + 0.5, r["paper"], ha="center", va="center", fontsize=8)
+                continue
+            left = x
+            for cls in ("C", "CA", "GCA"):
+                w = r[f"fraction_{cls}"]
+                if w > 0:
+                    ax.add_patch(plt.Rectangle((left, y), w, 1, color=colour[cls], lw=0))
+                left += w
+            label = r["ours"] + ("" if r["agree"] else "  x")
+            ax.text(x + 0.5, y + 0.5, label, ha="center", va="center", fontsize=8,
+                    fontweight="normal" if r["agree"] else "bold")
+            if not r["agree"]:
+                ax.add_patch(plt.Rectangle((x + 0.02, y + 0.04), 0.96, 0.92, fill=False,
+                                           edgecolor="black", lw=1.6))
+        ax.set(xlim=(0, len(schemes)), ylim=(0, len(zs)), xlabel="scheme",
+               title="ours (fractions of the runs)" if whose == "ours" else "the paper")
+        ax.set_xticks(np.arange(len(schemes)) + 0.5, [str(s) for s in schemes])
+        ax.set_yticks(np.arange(len(zs)) + 0.5, [f"{z:g}" for z in zs])
+    axes[0].set_ylabel("Z_D (m)")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=colour[c]) for c in ("C", "CA", "GCA")]
+    fig.legend(handles, ["C: collision", "CA: avoided, group broken", "GCA: group-wise"],
+               loc="lower center", ncol=3, fontsize=8)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     _save(fig, path)
 
 

@@ -569,7 +569,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
                        epilog="an interrupted run with --out resumes from the rows written")
     p.add_argument("what", choices=["table1", "table2", "fig14", "sensor-range", "sensitivity",
-                                    "figures", "all"])
+                                    "encounters", "figures", "all"])
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows, side-by-side tables and figures")
     p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
@@ -664,7 +664,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except MemoryError:
         print(f"{name}: error: out of memory (see SWARMSTAB_MEMORY_LIMIT)", file=sys.stderr)
         return EXIT_USAGE
-    except Exception as exc:
+    except Exception as exc:  # the one place a bug meets the user: one line, exit 70
         text = " ".join(str(exc).split())[:300]
         print(f"{name}: internal error ({type(exc).__name__}: {text}); this is a bug, please "
               f"report it", file=sys.stderr)

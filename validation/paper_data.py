@@ -29,3 +29,10 @@ def table2() -> dict[tuple[str, float], bool]:
 def claims() -> dict[str, dict[str, str]]:
     """The quantitative claims of the prose, keyed by claim id."""
     return {r["claim"]: r for r in read_csv("claims")}
+
+
+def figures() -> dict[str, dict[str, str]]:
+    """The paper's trajectory figures: caption as printed, the outcome its prose states, and
+    the source, keyed by our case name (:func:`swarmstab.validation.reproduce_figures.
+    trajectory_cases`)."""
+    return {r["case"]: r for r in read_csv("figures")}

@@ -154,10 +154,73 @@ def tasks(name: str, quick: bool = False, seeds: int | None = None) -> list[Task
         return [Task(f"z={z:g},scheme={s},{'-'.join(f'{a}={b}' for a, b in v.items())}",
                      table1_cell, dict(z_offset=z, scheme=s, seeds=n, horizon=horizon, **v))
                 for v in variants for z in zs for s in (1, 2, 3)]
+    if name == "encounters":
+        cases = list(trajectory_cases())
+        return [Task(case, encounter_case, {"case": case}) for case in
+                (cases[:3] if quick else cases)]
     raise ValueError(name)
 
 
-NAMES = ("table1", "table2", "fig14", "sensor-range", "sensitivity")
+def trajectory_cases() -> dict[str, Scenario]:
+    """The trajectory figures and the scenario each one shows."""
+    g3, i3 = PRESETS["gca-3d"], PRESETS["ica-3d"]
+    return {
+        "fig05_gca_2d_head_on": PRESETS["gca-2d-head-on"],
+        "fig07_gca_2d_crossing": PRESETS["gca-2d-crossing"],
+        "fig09a_ica_2d_case1": PRESETS["ica-2d-case1"],
+        "fig09b_ica_2d_case2": PRESETS["ica-2d-case2"],
+        "fig12_cohesion_3d_circle": PRESETS["cohesion-3d-circle"],
+        "fig15a_scheme1_zd50": replace(g3, z_offset=50.0),
+        "fig15b_scheme1_zd25": replace(g3, z_offset=25.0),
+        "fig16a_scheme2_zd25": replace(g3, z_offset=25.0, scheme="cohesion-enhancement"),
+        "fig16b_scheme2_zd20": replace(g3, z_offset=20.0, scheme="cohesion-enhancement"),
+        "fig17a_scheme3_rho600": replace(g3, z_offset=20.0, scheme="conflict-free"),
+        "fig17b_scheme3_rho300": replace(g3, z_offset=20.0, scheme="conflict-free", rho=300.0,
+                                         d_min=50.0),
+        "fig18a_scheme3_rho150": replace(g3, z_offset=20.0, scheme="conflict-free", rho=150.0,
+                                         d_min=50.0),
+        "fig18b_scheme3_yd-80": replace(g3, z_offset=10.0, scheme="conflict-free",
+                                        y_offset=-80.0),
+        "fig20a_ica_zd15": replace(i3, z_offset=15.0),
+        "fig20b_ica_zd0": replace(i3, z_offset=0.0),
+        "fig21a_ica_rho400": replace(i3, rho=400.0),
+        "fig21b_ica_rho300": replace(i3, rho=300.0),
+    }
+
+
+def encounter_case(case: str) -> list[Row]:
+    """One of the paper's trajectory figures, simulated with the scenario's own seed, and our
+    outcome against the one its prose states (:func:`paper_data.figures`).
+
+    Outcomes: the Table 1 classes C / CA / GCA for the GCA figures; ``avoided`` (no pair of
+    different groups within the collision radius) or ``not avoided`` for the ICA figures; the
+    settled-state class of the radius validation for the cohesion figure.
+    """
+    from swarmstab.validation.radius import classify
+
+    sc = trajectory_cases()[case]
+    paper = paper_data.figures()[case]
+    result = simulate(sc)
+    s = result.summary(0)
+    if sc.avoidance == "none":
+        window = result.states[0][result.times >= 0.8 * sc.horizon]
+        ours = classify(window)[0]
+    elif paper["expected"] in ("avoided", "not avoided"):
+        ours = "avoided" if result.collisions_between[0] == 0 else "not avoided"
+    else:
+        ours = table1_outcomes(result)[0]
+    within = [v for v in s["d_min_within"] if v is not None]
+    return [{"case": case, "figure": paper["figure"], "expected": paper["expected"],
+             "ours": ours, "agree": ours == paper["expected"],
+             "d_min_within": min(within) if within else None,
+             "d_min_between": s["d_min_between"],
+             "closest_between": s["min_separation_between"], "c_max": max(s["c_max"]),
+             "collisions_within": s["collisions_within"],
+             "collisions_between": s["collisions_between"], "seed": sc.seed,
+             "horizon": sc.horizon, "scenario": sc.name}]
+
+
+NAMES = ("table1", "table2", "fig14", "sensor-range", "sensitivity", "encounters")
 
 #: Columns of the curve experiments as text: (header with unit, row key).
 TEXT_COLUMNS = {
@@ -168,6 +231,9 @@ TEXT_COLUMNS = {
                      ("95% CI high", "ci_high"),
                      ("mean max heading dev. (deg)", "mean_heading_deviation_deg"),
                      ("seeds", "seeds")),
+    "encounters": (("figure", "figure"), ("paper", "expected"), ("ours", "ours"),
+                   ("D_min within (m)", "d_min_within"), ("D_min between (m)", "d_min_between"),
+                   ("C_max (m)", "c_max"), ("collisions between", "collisions_between")),
     "sensitivity": (("Z_D (m)", "z_offset"), ("scheme", "scheme"), ("k", "gain"),
                     ("group size", "group_size"), ("structure radius (m)", "structure_radius"),
                     ("boundary_h (m)", "boundary_h"), ("ours", "ours"), ("paper", "paper"),
@@ -196,34 +262,43 @@ def side_by_side(name: str, rows: list[Row]) -> str:
 
 
 def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
-    """Which of the prose claims (``validation/data/claims.csv``) hold in our runs."""
+    """Which of the prose claims (``validation/data/claims.csv``) hold in our runs.
+
+    Each row: ``claim`` (id), ``source`` (the claim's text and where it is printed),
+    ``measured`` and its 95 % interval ``interval`` where one exists, ``criterion`` and
+    ``holds``.
+    """
     claims = paper_data.claims()
     out: list[Row] = []
     sr = results.get("sensor-range", [])
 
-    def success(method: str, rho: float) -> float | None:
-        hit = [r["success_fraction"] for r in sr if r["method"] == method and r["rho"] == rho]
+    def success(method: str, rho: float) -> Row | None:
+        hit = [r for r in sr if r["method"] == method and r["rho"] == rho]
         return hit[0] if hit else None
 
     for cid, method, rho, want in (("ica-sensor-range", "ICA", 300.0, False),
                                    ("gca-sensor-range", "GCA", 150.0, True)):
-        f = success(method, rho)
-        if f is not None:
-            out.append({"claim": cid, "source": claims[cid]["source"], "measured": float(f),
+        r = success(method, rho)
+        if r is not None:
+            f = float(r["success_fraction"])
+            out.append({"claim": cid, "source": claims[cid]["source"], "measured": f,
+                        "interval": [r["ci_low"], r["ci_high"]], "seeds": r["seeds"],
                         "holds": bool((f >= 0.5) == want), "criterion": f"success fraction at "
-                        f"rho = {rho:g} {'>=' if want else '<'} 0.5"})
+                        f"rho = {rho:g} m {'>=' if want else '<'} 0.5"})
     t2 = results.get("table2", [])
     for cid, method in (("gca-noise", "GCA"), ("ica-noise", "ICA")):
         rows = sorted((r for r in t2 if r["method"] == method), key=lambda r: r["sigma"])
         if rows:
             limit = max([r["sigma"] for r in rows if r["ours"] == "Yes"], default=None)
             out.append({"claim": cid, "source": claims[cid]["source"], "measured": limit,
+                        "interval": None, "seeds": rows[0]["seeds"],
                         "holds": limit == float(claims[cid]["value"]),
-                        "criterion": "largest sigma with success fraction >= 0.5"})
+                        "criterion": "largest sigma (m) with success fraction >= 0.5"})
     f14 = [r for r in results.get("fig14", []) if r["w_d"] == 0.5 and r["w_h"] == 0.5]
     if f14:
         best = min(f14, key=lambda r: r["flock_size"])
         out.append({"claim": "fig14-w_c", "source": claims["fig14-w_c"]["source"],
-                    "measured": best["w_c"], "holds": 0.2 <= best["w_c"] <= 0.4,
+                    "measured": best["w_c"], "interval": None, "seeds": best["seeds"],
+                    "holds": 0.2 <= best["w_c"] <= 0.4,
                     "criterion": "w_c of the smallest flock at w_d = w_h = 0.5"})
     return out

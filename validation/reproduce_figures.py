@@ -16,35 +16,8 @@ import numpy as np
 
 from swarmstab.stability.outputs import write_atomic
 from swarmstab.stability.plotting import plot_lines, plot_simulation
-from swarmstab.stability.scenario import PRESETS, Scenario
 from swarmstab.stability.simulate import simulate
-
-
-def trajectory_cases() -> dict[str, Scenario]:
-    """The trajectory figures and the scenario each one shows."""
-    g3, i3 = PRESETS["gca-3d"], PRESETS["ica-3d"]
-    return {
-        "fig05_gca_2d_head_on": PRESETS["gca-2d-head-on"],
-        "fig07_gca_2d_crossing": PRESETS["gca-2d-crossing"],
-        "fig09a_ica_2d_case1": PRESETS["ica-2d-case1"],
-        "fig09b_ica_2d_case2": PRESETS["ica-2d-case2"],
-        "fig12_cohesion_3d_circle": PRESETS["cohesion-3d-circle"],
-        "fig15a_scheme1_zd50": replace(g3, z_offset=50.0),
-        "fig15b_scheme1_zd25": replace(g3, z_offset=25.0),
-        "fig16a_scheme2_zd25": replace(g3, z_offset=25.0, scheme="cohesion-enhancement"),
-        "fig16b_scheme2_zd20": replace(g3, z_offset=20.0, scheme="cohesion-enhancement"),
-        "fig17a_scheme3_rho600": replace(g3, z_offset=20.0, scheme="conflict-free"),
-        "fig17b_scheme3_rho300": replace(g3, z_offset=20.0, scheme="conflict-free", rho=300.0,
-                                         d_min=50.0),
-        "fig18a_scheme3_rho150": replace(g3, z_offset=20.0, scheme="conflict-free", rho=150.0,
-                                         d_min=50.0),
-        "fig18b_scheme3_yd-80": replace(g3, z_offset=10.0, scheme="conflict-free",
-                                        y_offset=-80.0),
-        "fig20a_ica_zd15": replace(i3, z_offset=15.0),
-        "fig20b_ica_zd0": replace(i3, z_offset=0.0),
-        "fig21a_ica_rho400": replace(i3, rho=400.0),
-        "fig21b_ica_rho300": replace(i3, rho=300.0),
-    }
+from swarmstab.validation.reproduce import trajectory_cases
 
 
 def trajectory_figures(out: Path, quick: bool = False) -> list[Path]:

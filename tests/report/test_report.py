@@ -14,12 +14,6 @@ from swarmstab.derivations.errors import InputError
 from swarmstab.report import build as report_build
 
 
-@pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    out = tmp_path_factory.mktemp("report")
-    return out, report_build.build(out, quick=True)
-
-
 def test_report_builds_with_every_part(built):
     out, files = built
     names = {p.name for p in files}

@@ -97,10 +97,12 @@ def test_reproduce_bad_input(argv, needle, capsys):
 
 def test_claims_summary_is_plain_json():
     fake = {
-        "sensor-range": [{"method": "ICA", "rho": 300.0, "success_fraction": np.float64(0.9)},
-                         {"method": "GCA", "rho": 150.0, "success_fraction": np.float64(0.3)}],
-        "table2": [{"method": "GCA", "sigma": s, "ours": "Yes" if s <= 30 else "No"}
-                   for s in (0.0, 10.0, 20.0, 30.0, 40.0)],
+        "sensor-range": [{"method": "ICA", "rho": 300.0, "success_fraction": np.float64(0.9),
+                          "ci_low": np.float64(0.7), "ci_high": np.float64(0.97), "seeds": 20},
+                         {"method": "GCA", "rho": 150.0, "success_fraction": np.float64(0.3),
+                          "ci_low": np.float64(0.15), "ci_high": np.float64(0.52), "seeds": 20}],
+        "table2": [{"method": "GCA", "sigma": s, "ours": "Yes" if s <= 30 else "No",
+                    "seeds": 20} for s in (0.0, 10.0, 20.0, 30.0, 40.0)],
     }
     claims = {c["claim"]: c for c in json.loads(json.dumps(reproduce.claims_summary(fake)))}
     assert claims["ica-sensor-range"]["holds"] is False  # 0.9 success at 300 m contradicts it
