@@ -45,7 +45,8 @@ def _group(s: str, i: int) -> tuple[str, int]:
         return s[i + 1:j - 1], j
     if s[i] == "\\":
         m = re.match(r"\\([A-Za-z]+|.)", s[i:])
-        assert m is not None  # a backslash always starts a command or an escaped character
+        if m is None:  # a lone backslash at the end: itself
+            return s[i], i + 1
         return m.group(0), i + len(m.group(0))
     return s[i], i + 1
 
@@ -82,7 +83,9 @@ def _convert(s: str) -> str:
             continue
         if c == "\\":
             m = re.match(r"\\([A-Za-z]+|.)", s[i:])
-            assert m is not None
+            if m is None:  # a lone backslash at the end: dropped
+                i += 1
+                continue
             cmd = m.group(0)
             i += len(cmd)
             if cmd in (r"\frac", r"\tfrac", r"\dfrac"):
@@ -138,8 +141,8 @@ def _convert(s: str) -> str:
 def latex_to_text(latex: str) -> str:
     """Plain-text reading of a LaTeX fragment (inline ``$...$`` markers are dropped)."""
     text = _convert(latex.replace("$", ""))
-    text = re.sub(r"\(\s+", "(", text)
-    text = re.sub(r"\s+\)", ")", text)
+    text = re.sub(r"([(\[{])\s+", r"\1", text)
+    text = re.sub(r"\s+([)\]}])", r"\1", text)
     return re.sub(r"\s{2,}", " ", text).strip()
 
 

@@ -107,6 +107,7 @@ def relative_section() -> list[Block]:
              "is the restriction to $\\theta = \\theta_1 = \\theta_2 = 0$; the out-of-plane "
              f"rates there are ${to_latex(planar_restriction(model.rhs).invariance_residual.T)}$"
              ", so the plane is invariant."),
+        Code("swarmstab derive --latex"),
     ]
     return out
 
@@ -194,7 +195,9 @@ def nuav_section() -> list[Block]:
              f"paper's section 4.3 prints ${to_latex(paper.STEADY_STATE_43.expr)}$."),
         Para("The paper's virtual-leader reduction against exact values on the steady polygon:"),
         Table(("n", "leader speed", "mean distance (44)", "distance to centroid",
-               "exact (57)", "printed (57)"), tuple(rows)),
+               "exact (57)", "printed (57)"), tuple(rows),
+              caption="Table 5.1. The virtual-leader reduction (42)-(62) on regular n-gons."),
+        Code("swarmstab derive\nswarmstab validate nuav --json"),
     ]
 
 
@@ -288,7 +291,7 @@ def _claim_measured(c: dict) -> str:
 
 
 def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
-    from swarmstab.stability.plotting import plot_table1_grid
+    from swarmstab.stability.plotting import plot_lines, plot_table1_grid
     from swarmstab.validation.reproduce import claims_summary
 
     t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
@@ -297,6 +300,16 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
     agree2 = sum(1 for r in t2 if r["agree"])
     grid = fig_dir / "table1_grid.svg"
     write_atomic(grid, lambda t: plot_table1_grid(t, t1))
+    series = {}
+    for method in ("GCA", "ICA"):
+        sel = sorted((r for r in sr if r["method"] == method), key=lambda r: r["rho"])
+        for key, what in (("mean_heading_deviation_deg", "heading"),
+                          ("mean_pitch_deviation_deg", "pitch")):
+            series[f"{method} {what}"] = (np.array([r["rho"] for r in sel]),
+                                          np.array([r[key] for r in sel]))
+    write_atomic(fig_dir / "sensor_range_deviation.svg", functools.partial(
+        plot_lines, series=series, xlabel="sensor range rho (m)",
+        ylabel="mean largest deviation (deg)", title="deviation from the original course"))
     return [
         Heading(2, "7. Reproduction of section 5, ours against the paper"),
         Para("Each cell is a Monte Carlo batch of seeded runs of the paper's 3D setting; the "
@@ -346,6 +359,9 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
                      f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]",
                      _g(r["mean_heading_deviation_deg"], 3)) for r in sr),
               caption="Table 7.4. Success against the decision sensor range."),
+        Figure("figures/sensor_range_deviation.svg", "Figure 7.2 (the paper's Figures 19 and "
+               "22). Mean largest heading and pitch deviation from the original course against "
+               "the sensor range rho, GCA (Scheme 3) and ICA."),
         Heading(3, "7.5 The paper's quantitative claims"),
         Table(("claim (as printed)", "measured", "criterion", "verdict"),
               tuple((c["source"], _claim_measured(c), c["criterion"],
@@ -400,10 +416,12 @@ def readings_section() -> list[Block]:
     rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
     return [
         Heading(2, "9. Readings chosen for each ambiguity"),
-        Table(("item", "our reading"), rows),
+        Table(("item", "our reading"), rows,
+              caption="Table 9.1. The reading chosen for each ambiguous item."),
         Para("Simulator choices where the paper is silent are documented on the fields of "
              "`swarmstab.stability.scenario.Scenario` (gain, group sizes, spread, collision "
              "radius, limits, cohesion zone, avoidance reference)."),
+        Code("swarmstab errata --json"),
     ]
 
 
