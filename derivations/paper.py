@@ -200,6 +200,11 @@ STEADY_STATE_43 = PrintedItem(
     r" \theta_2 = 0",
     2 * V**2 * n / (k * sp.pi),
 )
+SETTLE_CLAIM = PrintedItem(
+    "section 5.2 circle claim",
+    r"\text{when the cohesion rule is applied, all the UAVs settle at the same altitude in a"
+    r" circular trajectory of constant radius}",
+)
 ALTITUDE_61 = PrintedItem(
     "61",
     r"\eta_{Vi} = k\left[\tan^{-1}\frac{Z_{Ci}-z_i}{((X_{Ci}-x_i)^2+(Y_{Ci}-y_i)^2)^{0.5}}"

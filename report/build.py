@@ -48,11 +48,12 @@ from swarmstab.report.render import (
     to_markdown,
 )
 from swarmstab.stability.outputs import write_atomic
+from swarmstab.validation.evidence import settle_erratum
 
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
 EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
-               "sensor-range", "encounters")
+               "sensor-range", "encounters", "orbits", "neutral", "basins")
 
 
 def _g(x: float | None, digits: int = 4) -> str:
@@ -112,17 +113,18 @@ def relative_section() -> list[Block]:
     return out
 
 
-def errata_section() -> list[Block]:
+def errata_section(numerical: tuple = ()) -> list[Block]:
+    """The errata table: the derivation's items, then those whose evidence is numerical."""
     from swarmstab.derivations.plaintext import latex_to_text
 
     rows, classes = [], []
-    for e in derive_errata():
+    for e in (*derive_errata(), *numerical):
         printed = f"${e.printed}$" if "\\" in e.printed or "^" in e.printed else e.printed
         derived = f"${e.derived}$" if e.derived.count("\\") > 1 else e.derived
         rows.append((e.equation, e.verdict, printed, derived, latex_to_text(e.consequence),
                      latex_to_text(e.evidence)))
         classes.append({"error": "bad", "agrees": "good"}.get(e.verdict, ""))
-    counts = {v: sum(1 for e in derive_errata() if e.verdict == v)
+    counts = {v: sum(1 for e in (*derive_errata(), *numerical) if e.verdict == v)
               for v in ("agrees", "typo", "error", "ambiguous")}
     return [
         Heading(2, "3. The paper's printed equations against the derivation"),
@@ -412,12 +414,119 @@ def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
     return out
 
 
+def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
+    """Section 10: the periodic orbits, their multipliers, the basins, the load-limited
+    family, and the verdict on the paper's claim."""
+    from swarmstab.stability.plotting import plot_basin
+    from swarmstab.validation import basins
+
+    found = [r for r in res["orbits"] if r.get("orbit")]
+    orbit_rows = []
+    for r in found:
+        o = r["orbit"]
+        mu = [complex(*m) for m in o["multipliers"]]
+        orbit_rows.append((
+            str(r["n"]), str(r["dims"]), str(r["seed"]), "".join(str(s) for s in o["sigma"]),
+            f"{_g(o['period'])} ({_g(o['scaled']['period'], 4)} V/k)",
+            _g(o["distance_period"]),
+            f"{_g(o['min_distance'], 3)} ({_g(o['scaled']['min_distance'], 3)} V^2/k)",
+            f"{_g(o['max_distance'], 4)} ({_g(o['scaled']['max_distance'], 3)} V^2/k)",
+            "yes" if o["stable"] else "no", _g(max(abs(m) for m in mu), 3),
+            _g(o["shooting_residual"], 2), _g(o["simulator_deviation_m"], 2),
+            _g(max(o["scaling_mismatch"].values()), 2),
+            "yes" if o["within_collision_radius"] else "no"))
+    mult_rows = tuple((f"n = {r['n']}, {r['dims']}D", "; ".join(
+        f"{_g(a, 3)}{'+' if b >= 0 else '-'}{_g(abs(b), 3)}i" for a, b in r["multipliers"]),
+        "; ".join(f"{_g(a, 3)}{'+' if b >= 0 else '-'}{_g(abs(b), 3)}i"
+                  for a, b in r["orbit"].get("vertical_multipliers", [])) or "-")
+        for r in found)
+    out: list[Block] = [
+        Heading(2, "10. Attractors of the n-UAV pursuit"),
+        Para("The paper says that under cohesion all UAVs settle on one circle at one altitude. "
+             "The census (section 6.3) finds other ends; here the persistent non-circular ones "
+             "are refined into relative periodic orbits (the shape repeats after a period up "
+             "to a rotation, a translation and a relabelling sigma of the UAVs) by Newton "
+             "shooting on the derived closed loop with DOP853 at 1e-11, and their Floquet "
+             "multipliers come from the variational equations with the derived Jacobian, "
+             "reduced by the symmetry (shape coordinates relative to UAV 0: the rotation and "
+             "translations are removed, the time shift is the one multiplier at 1). Every "
+             "time scales with V/k and every length with V^2/k: the orbit found again at "
+             "twice the gain matches the scaling to the mismatch shown."),
+        Table(("n", "dims", "seed", "sigma", "period (s)", "distance period (s)",
+               "min distance (m)", "max distance (m)", "stable", "largest |multiplier|",
+               "shooting residual", "simulator deviation over 10 periods (m)",
+               "scaling mismatch", "within 10 m"), tuple(orbit_rows),
+              caption="Table 10.1. The relative periodic orbits found from census starts."),
+        Table(("orbit", "planar multipliers (time shift removed)",
+               "vertical multipliers (3D; one is the vertical translation)"), mult_rows,
+              caption="Table 10.2. Floquet multipliers."),
+    ]
+    settled = [r for r in res["orbits"] if not r.get("orbit")]
+    if settled:
+        out.append(Para("Cases that did not end on a periodic orbit: " + "; ".join(
+            f"n = {r['n']} ({r['dims']}D, seed {r['seed']}): {r['outcome']}" for r in settled)
+            + "."))
+    blocks = res["basins"]
+    summary = basins.summarise(blocks)
+    for s in dict.fromkeys(b["slice"] for b in blocks):
+        img = basins.image(blocks, s)
+        V, k = blocks[0]["speed"], blocks[0]["gain"]
+        ua, va = basins.grid_axes(s, img.shape[0], V, k)
+        hu, hv = (ua[1] - ua[0]) / 2, (va[1] - va[0]) / 2
+        labels = ("heading of UAV 0 (rad)", "heading of UAV 1 (rad)") if s == "headings" \
+            else ("x of UAV 2 (m)", "y of UAV 2 (m)")
+        path = fig_dir / f"basin_{s}.svg"
+        write_atomic(path, functools.partial(
+            plot_basin, image=img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
+            outcomes=basins.OUTCOMES, xlabel=labels[0], ylabel=labels[1],
+            title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts"))
+        out.append(Figure(f"figures/{path.name}", f"Figure 10.{len(out)}. Basin of each outcome "
+                          f"on the '{s}' slice (`swarmstab.validation.basins`)."))
+    out.append(Table(("slice", "outcome", "area fraction [95% CI]", "starts"),
+                     tuple((r["slice"], r["outcome"], f"{_g(r['fraction'], 3)} "
+                            f"[{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]", str(r["count"]))
+                           for r in summary if r["count"] or r["outcome"] in ("circle",
+                                                                             "periodic orbit")),
+                     caption="Table 10.3. Area fractions of the outcomes on each slice."))
+    neutral = res["neutral"]
+    out += [
+        Para("Below k pi/2 the load-factor limit makes the circle marginal (a zero and an "
+             "undamped pair, section 4). Perturbing the separation of two UAVs on the "
+             "load-limited circle: the oscillation keeps the amplitude it starts with."),
+        Table(("perturbation (m)", "amplitude, first 500 s (m)", "amplitude, last 500 s (m)",
+               "last / first", "amplitude / perturbation"),
+              tuple((_g(r["epsilon"]), _g(r["amplitude_first"], 6), _g(r["amplitude_last"], 6),
+                     _g(r["amplitude_ratio"], 6), _g(r["amplitude_over_epsilon"], 6))
+                    for r in neutral),
+              caption=f"Table 10.4. The load-limited circle (eta_max = "
+              f"{_g(neutral[0]['eta_max'])} m/s^2, {_g(neutral[0]['horizon'])} s): a neutral "
+              "family."),
+    ]
+    stable = [r for r in found if r["stable"]]
+    close = [r for r in found if r["orbit"]["within_collision_radius"]]
+    three_d = [r for r in res["orbits"] if r["dims"] == 3 and "altitude_spread" in r]
+    altitude = (f" The altitude part holds in the 3D cases: their altitudes end within "
+                f"{_g(max(r['altitude_spread'] for r in three_d), 2)} m of each other." if
+                three_d else "")
+    out.append(Para(
+        "Verdict on the paper's claim: " + (
+            f"not reproduced. {len(stable)} of {len(found)} periodic orbit(s) found are "
+            "stable attractors that coexist with the circle, so the circle is not reached from "
+            "every start; " if stable else "no stable periodic orbit was found; ")
+        + (f"on {len(close)} of them two UAVs come within the 10 m collision radius." if close
+           else "on none of them do two UAVs come within the 10 m collision radius.")
+        + altitude))
+    out.append(Code("swarmstab validate orbits --n 3 --speed 20 --gain 1 --json\n"
+                    "swarmstab validate basins --n 3 --grid 200 --out DIR --jobs 2"))
+    return out
+
+
 def readings_section() -> list[Block]:
     rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
     return [
-        Heading(2, "9. Readings chosen for each ambiguity"),
+        Heading(2, "11. Readings chosen for each ambiguity"),
         Table(("item", "our reading"), rows,
-              caption="Table 9.1. The reading chosen for each ambiguous item."),
+              caption="Table 11.1. The reading chosen for each ambiguous item."),
         Para("Simulator choices where the paper is silent are documented on the fields of "
              "`swarmstab.stability.scenario.Scenario` (gain, group sizes, spread, collision "
              "radius, limits, cohesion zone, avoidance reference)."),
@@ -465,10 +574,13 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
               "say little; `swarmstab report` builds the full one. " if quick else "")
              + f"Result sizes: {sizes}."),
         Contents(),
-        *model_section(), *relative_section(), *errata_section(), *linear_section(),
+        *model_section(), *relative_section(),
+        *errata_section((settle_erratum(results["census"], results["orbits"]),)),
+        *linear_section(),
         *nuav_section(), *validation_section(results, fig_dir),
         *reproduction_section(results, fig_dir),
-        *encounters_section(results["encounters"], fig_dir), *readings_section(),
+        *encounters_section(results["encounters"], fig_dir),
+        *attractors_section(results, fig_dir), *readings_section(),
     ]
     (out_dir / "derivation.md").write_text(to_markdown(blocks), encoding="utf-8")
     (out_dir / "derivation.html").write_text(to_html(blocks, out_dir, TITLE), encoding="utf-8")

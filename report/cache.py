@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from swarmstab.stability.outputs import write_atomic
-from swarmstab.validation import census, eigen_fit, nuav, radius, reproduce
+from swarmstab.validation import basins, census, eigen_fit, nuav, orbits, radius, reproduce
 from swarmstab.validation.provenance import code_version
 from swarmstab.validation.runner import Row, Task, run_tasks
 
@@ -42,6 +42,12 @@ def experiment_tasks(name: str, quick: bool) -> list[Task]:
             else census.tasks(quick=False)
     if name == "nuav":
         return nuav.tasks(quick=quick)
+    if name == "orbits":
+        return orbits.tasks(quick=quick)
+    if name == "neutral":
+        return orbits.neutral_tasks(quick=quick)
+    if name == "basins":
+        return basins.tasks(quick=quick, slices=("headings",) if quick else basins.SLICES)
     if not quick:
         return reproduce.tasks(name, quick=False)
     tasks = reproduce.tasks(name, quick=True, seeds=2)
@@ -94,6 +100,20 @@ def _read(path: Path) -> dict | None:
         print(f"report: results cache {path} is damaged ({type(exc).__name__}); recomputing",
               file=sys.stderr)
         return None
+
+
+def cached_rows(name: str, quick: bool = False) -> list[Row] | None:
+    """The rows of a report experiment if a fresh cache holds them (nothing is computed)."""
+    tasks = experiment_tasks(name, quick)
+    for directory in dict.fromkeys((writable_dir(), committed_dir())):
+        stored = _read(directory / f"{name}-{'quick' if quick else 'report'}.json")
+        if stored is None:
+            continue
+        prov = stored.get("provenance") or {}
+        if prov.get("code_version") == code_version() and \
+                prov.get("task_hashes") == [t.hash(name) for t in tasks]:
+            return stored["rows"]
+    return None
 
 
 def load_or_compute(name: str, quick: bool, jobs: int = 1,

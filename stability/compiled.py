@@ -135,6 +135,18 @@ def load_limited_eigenvalues() -> Callable[..., np.ndarray]:
     return lambda *a: np.asarray(fn(*(complex(x) for x in a)), dtype=complex)
 
 
+@lru_cache(maxsize=16)
+def cohesion_loop(n: int, dims: int) -> tuple[ArrayFn, ArrayFn]:
+    """``(f, J)``: the derived closed loop of ``n`` UAVs under cohesion
+    (:func:`swarmstab.derivations.swarm_loop.derive_cohesion_loop`), ``f(x, V, k)`` and its
+    Jacobian ``J(x, V, k)``, lambdified."""
+    from swarmstab.derivations.swarm_loop import derive_cohesion_loop
+
+    loop = derive_cohesion_loop(n, dims)
+    args = (loop.state, V, k)
+    return _vector_fn(args, loop.rhs), _vector_fn(args, loop.jacobian)
+
+
 if __name__ == "__main__":  # regenerate the kernel's kinematics module
     from pathlib import Path
 

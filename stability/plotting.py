@@ -268,6 +268,25 @@ def plot_table1_grid(path: Path, rows: list[dict]) -> None:
     _save(fig, path)
 
 
+def plot_basin(path: Path, image: np.ndarray, extent: tuple[float, float, float, float],
+               outcomes: tuple[str, ...], xlabel: str, ylabel: str, title: str) -> None:
+    """A basin image: each grid point coloured by the index of its outcome in ``outcomes``."""
+    plt = _pyplot()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    palette = ["#1f77b4", "#9ecae1", "#d62728", "#ff7f0e", "#2ca02c", "#bbbbbb"]
+    cmap = ListedColormap(palette[:len(outcomes)])
+    fig, ax = plt.subplots(figsize=(6.4, 5.0))
+    ax.imshow(image, origin="lower", extent=extent, cmap=cmap, vmin=-0.5,
+              vmax=len(outcomes) - 0.5, interpolation="nearest", aspect="auto")
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    ax.legend(handles=[Patch(color=palette[i], label=o) for i, o in enumerate(outcomes)],
+              fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    _save(fig, path)
+
+
 def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str,
                ylabel: str, title: str, bands: dict[str, tuple[np.ndarray, np.ndarray]]
                | None = None) -> None:

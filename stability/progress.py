@@ -40,7 +40,7 @@ class Progress:
         self.unit = unit
         self._tqdm: Any = None
         self._start = time.monotonic()
-        self._last_line = -float("inf")
+        self._last_line = -1.0
         self._closed = False
 
     def __call__(self, done: int, total: int) -> None:
@@ -65,6 +65,8 @@ class Progress:
 
     def _update_line(self, done: int, total: int) -> None:
         now = time.monotonic()
+        if self._last_line < 0 and now - self._start < LOG_INTERVAL:
+            return  # short runs stay quiet; the first line comes after LOG_INTERVAL
         if done < total and now - self._last_line < LOG_INTERVAL:
             return
         self._last_line = now

@@ -142,7 +142,7 @@ def _cmd_errata(args: argparse.Namespace) -> int:
     from swarmstab.derivations.errata import derive_errata
     from swarmstab.derivations.plaintext import latex_to_text
 
-    items = derive_errata()
+    items = (*derive_errata(), *_numerical_errata())
     if args.json:
         _print_json([e.as_dict() for e in items])
         return 0
@@ -158,6 +158,18 @@ def _cmd_errata(args: argparse.Namespace) -> int:
                                 break_on_hyphens=False))
     print("\n" + ", ".join(f"{v}: {c}" for v, c in sorted(counts.items())))
     return 0
+
+
+def _numerical_errata() -> tuple:
+    """Errata items whose evidence comes from simulation, when the committed report results
+    for them are current (nothing is computed here)."""
+    from swarmstab.report import cache
+    from swarmstab.validation.evidence import settle_erratum
+
+    census, orbit_rows = cache.cached_rows("census"), cache.cached_rows("orbits")
+    if census is None or orbit_rows is None:
+        return ()
+    return (settle_erratum(census, orbit_rows),)
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
@@ -261,13 +273,20 @@ def _print_rows(title: str, rows: list[dict], columns: Sequence[tuple[str, str]]
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from swarmstab.validation import census, eigen_fit, nuav, radius
+    from swarmstab.validation import basins, census, eigen_fit, nuav, orbits, radius
     from swarmstab.validation.runner import run_tasks
 
     _use_backend(args)
     single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
-    if single and args.experiment != "radius":
-        raise InputError("--n, --speed, --gain and --seed apply to 'validate radius' only")
+    if single and args.experiment not in ("radius", "orbits", "basins"):
+        raise InputError("--n, --speed, --gain and --seed apply to 'validate radius', "
+                         "'orbits' and 'basins' only")
+    if args.experiment == "basins" and args.n not in (None, 3):
+        raise InputError(f"basins are drawn for n = 3 UAVs, got --n {args.n}")
+    if args.experiment == "basins" and args.seed is not None:
+        raise InputError("--seed does not apply to 'validate basins' (its starts are a grid)")
+    if (args.grid is not None or args.slice) and args.experiment != "basins":
+        raise InputError("--grid and --slice apply to 'validate basins' only")
     out = _experiment_dir(args)
     if single:  # one case: the named values, in 3D
         radius_tasks = [t for t in radius.tasks(
@@ -275,14 +294,21 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             gain=args.gain or 1.0, seed=args.seed or 0) if t.kwargs["dims"] == 3]
     else:
         radius_tasks = radius.tasks(quick=args.quick)
-    modules = {"eigen": eigen_fit, "radius": radius, "census": census, "nuav": nuav}
+    modules = {"eigen": eigen_fit, "radius": radius, "census": census, "nuav": nuav,
+               "orbits": orbits, "basins": basins}
     makers = {
         "eigen": lambda: eigen_fit.tasks(quick=args.quick),
         "radius": lambda: radius_tasks,
         "census": lambda: census.tasks(quick=args.quick),
         "nuav": lambda: nuav.tasks(quick=args.quick),
+        "orbits": lambda: orbits.tasks(quick=args.quick, V=args.speed or 20.0,
+                                       k=args.gain or 1.0, n=args.n, seed=args.seed),
+        "basins": lambda: basins.tasks(quick=args.quick, grid=args.grid,
+                                       slices=tuple(args.slice or basins.SLICES),
+                                       V=args.speed or 20.0, k=args.gain or 1.0),
     }
-    names = list(makers) if args.experiment == "all" else [args.experiment]
+    names = [n for n in makers if n != "basins"] if args.experiment == "all" \
+        else [args.experiment]
     tasks = {name: makers[name]() for name in names}
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
@@ -292,6 +318,13 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
                                       progress=None if not args.quiet else False,
                                       client=client)
+    if "basins" in results:
+        blocks = results["basins"]
+        results["basins"] = basins.summarise(blocks)
+        if out is not None and not args.no_figures:
+            from swarmstab.validation.figures import basin_figures
+
+            basin_figures(blocks, out)
     for name in names:
         rows = results[name]
         if name == "eigen":
@@ -303,7 +336,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
                 write_text_atomic(out / "eigen_orders.json",
                                   json.dumps(json_ready(summary), indent=1, allow_nan=False))
-        if out is not None and rows and not args.no_figures:
+        if out is not None and rows and not args.no_figures and name != "basins":
             from swarmstab.validation.figures import experiment_figures
 
             experiment_figures(name, rows, out)
@@ -546,7 +579,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("validate", help="hold the derivation against the nonlinear simulator",
                        epilog="an interrupted run with --out resumes from the rows written")
-    p.add_argument("experiment", choices=["eigen", "radius", "census", "nuav", "all"])
+    p.add_argument("experiment", choices=["eigen", "radius", "census", "nuav", "orbits",
+                                          "basins", "all"])
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows (jsonl, csv, json) to DIR")
     p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
@@ -555,13 +589,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-figures", action="store_true", help="rows only, no figures")
     p.add_argument("--n", type=_count("--n", 2, 1000), default=None,
-                   help="radius: one case with n UAVs")
+                   help="radius, orbits: one case with n UAVs (basins: 3)")
     p.add_argument("--speed", type=_number("speed", "speed"), default=None,
-                   help="radius: speed V (m/s)")
+                   help="radius, orbits, basins: speed V (m/s, default 20)")
     p.add_argument("--gain", type=_number("gain", "gain"), default=None,
-                   help="radius: gain k (m/s^2 per rad)")
+                   help="radius, orbits, basins: gain k (m/s^2 per rad, default 1)")
     p.add_argument("--seed", type=_count("--seed", 0, 2**63 - 1), default=None,
-                   help="radius: seed of the initial state")
+                   help="radius, orbits: seed of the initial state (orbits: default the first "
+                   "seed whose run ends on a limit cycle)")
+    p.add_argument("--grid", type=_count("--grid", 2, 1000), default=None,
+                   help="basins: grid points per axis (default 60, --quick 8)")
+    p.add_argument("--slice", action="append", choices=["headings", "position"],
+                   help="basins: a slice to draw (repeatable; default both)")
     _backend_option(p)
     _scheduler_option(p)
     p.set_defaults(run=_cmd_validate)

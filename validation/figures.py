@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -74,3 +75,27 @@ def experiment_figures(name: str, rows: list[dict], out: Path) -> list[Path]:
     else:
         return []
     return [p]
+
+
+def basin_figures(blocks: list[dict], out: Path) -> list[Path]:
+    """One image per basin slice under ``out/figures``."""
+    from swarmstab.stability.plotting import plot_basin
+    from swarmstab.validation import basins
+
+    fig_dir = out / "figures"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for s in dict.fromkeys(b["slice"] for b in blocks):
+        img = basins.image(blocks, s)
+        V, k = blocks[0]["speed"], blocks[0]["gain"]
+        ua, va = basins.grid_axes(s, img.shape[0], V, k)
+        half_u, half_v = (ua[1] - ua[0]) / 2, (va[1] - va[0]) / 2
+        extent = (ua[0] - half_u, ua[-1] + half_u, va[0] - half_v, va[-1] + half_v)
+        labels = ("heading of UAV 0 (rad)", "heading of UAV 1 (rad)") if s == "headings" \
+            else ("x of UAV 2 (m)", "y of UAV 2 (m)")
+        p = fig_dir / f"basin_{s}.png"
+        write_atomic(p, functools.partial(plot_basin, image=img, extent=extent,
+                                          outcomes=basins.OUTCOMES, xlabel=labels[0],
+                                          ylabel=labels[1], title=f"n = 3, slice '{s}'"))
+        paths.append(p)
+    return paths
