@@ -25,6 +25,7 @@ law is a stable first-order loop), then the planar orbit.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import asdict, dataclass
@@ -65,7 +66,7 @@ def act(x: np.ndarray, n: int, phi: float, shift: np.ndarray, sigma: tuple[int, 
 
 
 def flow(x0: np.ndarray, T: float, n: int, V: float, k: float, variational: bool = True,
-         t_eval: np.ndarray | None = None):
+         t_eval: np.ndarray | None = None, dense: bool = False):
     """Integrate the derived loop (and, with ``variational``, its monodromy ``M``) over ``T``
     with DOP853 at :data:`RTOL`."""
     f, J = compiled.cohesion_loop(n, 2)
@@ -80,7 +81,8 @@ def flow(x0: np.ndarray, T: float, n: int, V: float, k: float, variational: bool
         def rhs(_t, y):
             return f(y, V, k)
         y0 = np.asarray(x0, float)
-    sol = solve_ivp(rhs, (0.0, T), y0, method="DOP853", rtol=RTOL, atol=ATOL, t_eval=t_eval)
+    sol = solve_ivp(rhs, (0.0, T), y0, method="DOP853", rtol=RTOL, atol=ATOL, t_eval=t_eval,
+                    dense_output=dense)
     if not sol.success:
         raise CheckFailedError(f"orbit integration failed: {sol.message}")
     return sol
@@ -345,6 +347,31 @@ def distances(x: np.ndarray, n: int) -> np.ndarray:
                                                                                         2)])
 
 
+def _signed_distance(sol, n: int, pair: int, sign: float, t: float) -> float:
+    return sign * float(distances(sol.sol(t), n)[pair])
+
+
+def distance_extremes(x0: np.ndarray, T: float, n: int, V: float, k: float,
+                      samples: int = 2000) -> tuple[float, float]:
+    """Smallest and largest pairwise distance over ``[0, T]``: sampled on the dense output of
+    the integration, then refined about the extreme samples by a bounded scalar search."""
+    from scipy.optimize import minimize_scalar
+
+    sol = flow(x0, T, n, V, k, variational=False, dense=True)
+    ts = np.linspace(0.0, T, samples + 1)
+    D = np.array([distances(sol.sol(t), n) for t in ts])
+    h = ts[1] - ts[0]
+    out = []
+    for sign in (1.0, -1.0):
+        f, pair = np.unravel_index(np.argmin(sign * D), D.shape)
+        lo, hi = max(0.0, ts[f] - h), min(T, ts[f] + h)
+        res = minimize_scalar(functools.partial(_signed_distance, sol, n, int(pair), sign),
+                              bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-10 * max(T, 1.0)})
+        out.append(min(sign * D[f, pair], float(res.fun)) * sign)
+    return out[0], out[1]
+
+
 def analyse(x0: np.ndarray, T: float, sigma: tuple[int, ...], phi: float, shift: np.ndarray,
             V: float, k: float) -> OrbitResult:
     """Refine a guess by :func:`shoot` and characterise the orbit."""
@@ -352,15 +379,13 @@ def analyse(x0: np.ndarray, T: float, sigma: tuple[int, ...], phi: float, shift:
     x0, T, phi, shift, residual, its = shoot(x0, T, sigma, phi, shift, V, k)
     residual = float(residual)
     order = _order(sigma)
-    ts = np.linspace(0.0, T * order, 400 * order + 1)
-    sol = flow(x0, T * order, n, V, k, variational=False, t_eval=ts)
-    D = np.array([distances(sol.y[:, i], n) for i in range(sol.y.shape[1])])
+    d_min, d_max = distance_extremes(x0, T * order, n, V, k)
     others, shift_mu = floquet(x0, T, sigma, V, k)
     return OrbitResult(
         n=n, speed=V, gain=k, sigma=tuple(int(s) for s in sigma), period=float(T),
         distance_period=float(T * order), phi=float(_wrap(phi)),
         shift=(float(shift[0]), float(shift[1])), x0=tuple(float(v) for v in x0),
-        min_distance=float(D.min()), max_distance=float(D.max()),
+        min_distance=d_min, max_distance=d_max,
         multipliers=tuple((float(m.real), float(m.imag)) for m in others),
         symmetry_multipliers=tuple((float(m.real), float(m.imag)) for m in shift_mu),
         stable=bool(np.all(np.abs(others) < 1.0)), shooting_residual=residual,
