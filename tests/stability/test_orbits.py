@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -83,7 +82,8 @@ def test_load_limited_circle_is_a_neutral_family():
 
 
 def test_a_run_that_settles_is_not_shot():
-    sc = replace(cohesion_scenario(2, V, K, dims=2), horizon=10.0)
-    assert sc.n_uavs == 2  # the two-UAV census settles on the circle: no orbit to refine
+    """Two UAVs from the census start settle on the circle: a relative equilibrium is
+    reported with its radii (both 2V^2/(k pi)), no orbit is shot."""
     row = orbit_experiment.orbit_case(2, V, K, 0, 2)[0]
-    assert row["orbit"] is None and row["outcome"] != "limit cycle"
+    assert row["orbit"] is None and row["outcome"] == "single circle"
+    np.testing.assert_allclose(row["radii"], 2 * V * V / (K * math.pi), rtol=1e-3)

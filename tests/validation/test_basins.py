@@ -3,6 +3,8 @@ mirror symmetry of the dynamics."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from swarmstab.validation import basins
@@ -31,9 +33,8 @@ def test_the_mirror_image_of_a_circle_is_a_mirror_circle():
     from swarmstab.stability.simulate import simulate
     from swarmstab.validation.pair import cohesion_scenario
 
-    sc = cohesion_scenario(3, 20.0, 1.0, dims=2, horizon=900.0)
-    sc = sc.__class__(**{**sc.__dict__, "record_every": 10,
-                         "groups": (Group(name="A", size=3),)})
+    sc = replace(cohesion_scenario(3, 20.0, 1.0, dims=2, horizon=900.0), record_every=10,
+                 groups=(Group(name="A", size=3),))
     X = basins.initial_states("headings", np.array([-2.0]), np.array([-1.0]), 20.0, 1.0)
     M = X.copy()
     M[..., 1] *= -1
