@@ -12,9 +12,25 @@ def wrap(angle: np.ndarray) -> np.ndarray:
     return np.pi - np.remainder(np.pi - angle, TWO_PI)
 
 
-def direction_angles(dx: np.ndarray, dy: np.ndarray, dz: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Azimuth and elevation of offset vectors, the quadrant-correct (12)-(13) (atan2)."""
-    return np.arctan2(dy, dx), np.arctan2(dz, np.hypot(dx, dy))
+def arctan_azimuth(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """The printed azimuth ``arctan(dy/dx)`` of (12): in (-pi/2, pi/2], the quadrant lost;
+    ``+-pi/2`` on the y axis (by the sign of ``dy``) and 0 at the origin."""
+    dx, dy = np.asarray(dx, float), np.asarray(dy, float)
+    safe = np.where(dx != 0, dx, 1.0)
+    return np.where(dx != 0, np.arctan(dy / safe), np.sign(dy) * (0.5 * np.pi))
+
+
+def azimuth(dx: np.ndarray, dy: np.ndarray, reading: str = "atan2") -> np.ndarray:
+    """Azimuth of offsets ``(dx, dy)``: ``atan2`` (quadrant-correct) or the printed
+    ``arctan`` of the ratio (:func:`arctan_azimuth`)."""
+    return np.arctan2(dy, dx) if reading == "atan2" else arctan_azimuth(dx, dy)
+
+
+def direction_angles(dx: np.ndarray, dy: np.ndarray, dz: np.ndarray, reading: str = "atan2"
+                     ) -> tuple[np.ndarray, ...]:
+    """Azimuth (:func:`azimuth`) and elevation of offset vectors, (12)-(13); the elevation's
+    denominator is never negative, so atan2 and arctan agree on it."""
+    return azimuth(dx, dy, reading), np.arctan2(dz, np.hypot(dx, dy))
 
 
 def circular_mean(sin_sum: np.ndarray, cos_sum: np.ndarray, fallback: np.ndarray) -> np.ndarray:

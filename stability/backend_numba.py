@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from swarmstab.stability import kernel
-from swarmstab.stability.avoidance import sector_table
+from swarmstab.stability.avoidance import turn_rows
 from swarmstab.stability.metrics import CollisionTracker
 from swarmstab.stability.neighbours import uses_kdtree
 from swarmstab.stability.scenario import Scenario
@@ -52,6 +52,11 @@ def parameters(sc: Scenario, runs: int, n_uavs: int, dense: bool) -> tuple[np.nd
         "cohesion_all": 1 if sc.cohesion_zone == "all" else 0,
         "vertical": 1 if sc.dims == 3 else 0, "sampled": 1 if sc.integrator == "sampled" else 0,
         "N": n_uavs, "dense": 1 if dense else 0, "B": runs, "reuse": reuse,
+        "arctan": 1 if sc.azimuth == "arctan" else 0,
+        "arithmetic": 1 if sc.angle_mean == "arithmetic" else 0,
+        "eq22_printed": 1 if sc.eq22 == "printed" else 0,
+        "dispersion": kernel.DISPERSION_CODES[sc.dispersion],
+        "turn_last": 1 if sc.turn_table == "printed-last" else 0,
     }
     return (np.array([float(values[n]) for n in kernel.PRM]),
             np.array([int(ints[n]) for n in kernel.IPRM], dtype=np.int64))
@@ -79,10 +84,7 @@ class CompiledBackend:
         self.prm, self.iprm = parameters(scenario, runs, lay.n, self.dense)
         self.w_nom, self.w_alien = weight_vectors(scenario)
         self.used = rules_in_use(scenario, self.w_nom, self.w_alien)
-        lo, axis, value = sector_table()
-        self.lo = np.ascontiguousarray(lo, dtype=np.float64)
-        self.axis = np.ascontiguousarray(axis, dtype=np.int64)
-        self.value = np.ascontiguousarray(value, dtype=np.float64)
+        self.turn = np.ascontiguousarray(turn_rows(scenario.turn_table), dtype=np.float64)
         self.cap = max(8, 4 * lay.n)
         self.cand_buf = np.empty(1 if self.dense else 64 * self.M, dtype=np.int64)
         self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
@@ -96,7 +98,7 @@ class CompiledBackend:
               n_contacts: np.ndarray) -> int:
         args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group, self.label,
                 self.home, noise, keys, self.prm, self.iprm, self.w_nom, self.w_alien,
-                self.used, self.lo, self.axis, self.value, self.tracker.min_separation,
+                self.used, self.turn, self.tracker.min_separation,
                 self.tracker.min_between, contacts, n_contacts, self.cand_buf)
         variant = "parallel" if self.fn is kernel.advance_parallel else "serial"
         if variant not in FIRST_CALL_SECONDS:

@@ -2,7 +2,8 @@
 
 It is the performance baseline of ``swarmstab bench`` and, in the tests, a second
 implementation of the same rules that the vectorised simulator must reproduce. It follows
-the same readings (atan2, circular means, the sector turn rule, the norm in (26) and (31)).
+the scenario's readings (azimuth, angle means, (22), the dispersion point, the turn table of
+(28)) and the norm in (26) and (31).
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import math
 
 import numpy as np
 
-from swarmstab.stability.avoidance import sector_table
+from swarmstab.stability.avoidance import turn_rows
 from swarmstab.stability.rules import COINCIDENT, hashed_scores
 from swarmstab.stability.swarm import StepContext, SwarmModel
 
@@ -23,23 +24,38 @@ def _wrap(a: float) -> float:
     return math.pi if a == -math.pi else a
 
 
-def _angles(dx: float, dy: float, dz: float) -> tuple[float, float]:
-    return math.atan2(dy, dx), math.atan2(dz, math.hypot(dx, dy))
+def _azimuth(dx: float, dy: float, reading: str) -> float:
+    if reading == "atan2":
+        return math.atan2(dy, dx)
+    if dx != 0:
+        return math.atan(dy / dx)
+    return math.copysign(math.pi / 2, dy) if dy != 0 else 0.0
+
+
+def _angles(dx: float, dy: float, dz: float, reading: str = "atan2") -> tuple[float, float]:
+    return _azimuth(dx, dy, reading), math.atan2(dz, math.hypot(dx, dy))
 
 
 def _norm(v: list[float]) -> float:
     return math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
 
 
-def _f1(heading: float, rx: float, ry: float) -> float:
-    lo, axis, value = sector_table()
-    h = (heading - lo[0]) % TWO_PI + lo[0]
-    s = 0
-    for q in range(len(lo)):
-        if h >= lo[q]:
-            s = q
-    off = rx if axis[s] == 0 else ry
-    return float(value[s]) if off >= 0 else -float(value[s])
+def _f1(heading: float, own: tuple[float, float], alien: tuple[float, float],
+        reading: str) -> float:
+    """f_1 of (28): the reading's rows, one by one (first match, or last for
+    ``printed-last``); 0 where none matches."""
+    h = heading % TWO_PI
+    f1 = 0.0
+    for lo, hi, lo_inc, hi_inc, coord, above, ref, value in turn_rows(reading).tolist():
+        after = h > lo or (lo_inc == 1.0 and h == lo)
+        before = h < hi or (hi_inc == 1.0 and h == hi)
+        inside = (after and before) if lo < hi else (after or before)
+        a, b = own[int(coord)], alien[int(ref)]
+        if inside and ((a >= b) if above == 1.0 else (a < b)):
+            f1 = value
+            if reading != "printed-last":
+                break
+    return f1
 
 
 def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
@@ -87,7 +103,8 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
             ref = [own[0] * f, own[1] * f, own[2] * f]
         else:
             ref = [0.0, 0.0, 0.0]
-        f1 = _f1(pref, ref[0] - a_off[0], ref[1] - a_off[1])
+        f1 = _f1(pref, (px + ref[0], py + ref[1]), (px + a_off[0], py + a_off[1]),
+                 sc.turn_table)
         f2 = 1.0 if ref[2] >= a_off[2] else -1.0
         psi_av = _wrap(pref + f1 * math.pi / 2)
         th_av = min(max(tref + f2 * math.pi / 2, -tmax), tmax) if m.vertical else 0.0
@@ -104,30 +121,47 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
             W[0] = sc.w_c_boost
         targets = []
         coh = nb if sc.cohesion_zone == "all" else [it for it in nb if it[2] >= dmin]
+        az = sc.azimuth
         if coh and _norm(centroid(coh)) > COINCIDENT:
-            targets.append((W[0], *_angles(*centroid(coh))))
+            targets.append((W[0], *_angles(*centroid(coh), az)))
         if nb:
             nearest = min(nb, key=lambda it: (it[2], it[0]))
             keys = np.full(len(nb), ctx.keys[gi], dtype=np.uint64)
             labels = np.array([it[0] for it in nb], dtype=np.uint64)
             scores = hashed_scores(keys, labels)
             rnd = min(zip(scores, nb, strict=True), key=lambda z: (z[0], z[1][0]))[1]
-            pn, tn = _angles(*nearest[1])
-            pr, tr = _angles(*rnd[1])
+            pn, tn = _angles(*nearest[1], az)
+            pr, tr = _angles(*rnd[1], az)
             s, c = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
             pf = pn if math.hypot(s, c) < 1e-12 else math.atan2(s, c)
+            if sc.angle_mean == "arithmetic":
+                pf = 0.5 * (pn + pr)
             if nearest[2] > COINCIDENT:
                 targets.append((W[1], pf, 0.5 * (tn + tr)))
             sa = sum((math.sin(X[base + it[0], 3]) for it in nb), 0.0)
             ca = sum((math.cos(X[base + it[0], 3]) for it in nb), 0.0)
             pa = psi if math.hypot(sa, ca) < 1e-12 else math.atan2(sa, ca)
+            if sc.angle_mean == "arithmetic":
+                pa = sum(float(X[base + it[0], 3]) for it in nb) / len(nb)
             targets.append((W[4], pa, sum(X[base + it[0], 4] for it in nb) / len(nb)))
         h = m.home[:, gi]
         if _norm([h[0] - px, h[1] - py, h[2] - pz]) > COINCIDENT:
-            targets.append((W[2], *_angles(h[0] - px, h[1] - py, h[2] - pz)))
-        if close and _norm(centroid(close)) > COINCIDENT:
+            targets.append((W[2], *_angles(h[0] - px, h[1] - py, h[2] - pz, az)))
+        c_off = None
+        if close and sc.dispersion == "centroid":
             c_off = centroid(close)
-            targets.append((W[3], *_angles(-c_off[0], -c_off[1], -c_off[2])))
+        elif close and sc.dispersion == "nearest":
+            c_off = min(close, key=lambda it: (it[2], it[0]))[1]
+        elif sc.dispersion == "inverse-square":
+            heavy = [(1.0 / (it[2] * it[2]), it[1]) for it in close if it[2] > COINCIDENT]
+            if heavy:
+                total = sum(w for w, _ in heavy)
+                c_off = [sum(w * d[c] for w, d in heavy) / total for c in range(3)]
+        if c_off is not None and _norm(c_off) > COINCIDENT:
+            if sc.eq22 == "printed":  # the printed ratio: azimuth of (dx, -dy)
+                targets.append((W[3], *_angles(c_off[0], -c_off[1], -c_off[2], az)))
+            else:
+                targets.append((W[3], *_angles(-c_off[0], -c_off[1], -c_off[2], az)))
         dpsi = W[5] * w_av * _wrap(psi_av - psi)
         dth = W[5] * w_av * (th_av - theta)
         for w, p_r, t_r in targets:

@@ -33,7 +33,9 @@ PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h",
        "theta_max", "w_c_boost", "eta_H_max", "eta_V_max", "dt", "collision_radius", "skin")
 #: Names of the integer parameters, in the order of ``iprm``.
 IPRM = ("avoidance", "scheme", "reference", "cohesion_all", "vertical", "sampled", "N",
-        "dense", "B", "reuse")
+        "dense", "B", "reuse", "arctan", "arithmetic", "eq22_printed", "dispersion",
+        "turn_last")
+DISPERSION_CODES = {"centroid": 0, "nearest": 1, "inverse-square": 2}
 AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
 SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
 
@@ -85,30 +87,49 @@ def _score(key: np.uint64, label: np.uint64) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _azimuth(dx: float, dy: float, arctan: bool) -> float:
+    """:func:`swarmstab.stability.angles.azimuth`: atan2, or the printed arctan of the ratio."""
+    if not arctan:
+        return math.atan2(dy, dx)
+    if dx != 0.0:
+        return math.atan(dy / dx)
+    return 0.5 * PI if dy > 0 else (-0.5 * PI if dy < 0 else 0.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _toward(ox: float, oy: float, oz: float, active: bool,
-            vertical: bool) -> tuple[float, float, bool]:
+            vertical: bool, arctan: bool) -> tuple[float, float, bool]:
     """:func:`swarmstab.stability.rules.toward`: azimuth, elevation, activity. The angles of an
     inactive rule (weight times 0) and the elevation in 2D are never used: not computed."""
     length = math.sqrt(ox * ox + oy * oy + oz * oz)
     on = active and length > COINCIDENT
     if not on:
         return 0.0, 0.0, False
-    psi = math.atan2(oy, ox)
+    psi = _azimuth(ox, oy, arctan)
     theta = math.atan2(oz, math.hypot(ox, oy)) if vertical else 0.0
     return psi, theta, True
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
-                    lo: np.ndarray, axis: np.ndarray, value: np.ndarray) -> float:
-    """f_1 of (28): :func:`swarmstab.stability.avoidance.turn_direction`."""
-    h = _rem2pi(heading - lo[0]) + lo[0]
-    sector = 0
-    for q in range(lo.shape[0]):  # searchsorted(lo, h, 'right') - 1
-        if lo[q] <= h:
-            sector = q
-    offset = rx - cx if axis[sector] == 0 else ry - cy
-    return value[sector] if offset >= 0 else -value[sector]
+                    turn: np.ndarray, last: bool) -> float:
+    """f_1 of (28): :func:`swarmstab.stability.avoidance.turn_direction` over the rows
+    ``turn`` (:func:`~swarmstab.stability.avoidance.turn_rows`)."""
+    h = _rem2pi(heading)
+    f1 = 0.0
+    for q in range(turn.shape[0]):
+        lo, hi = turn[q, 0], turn[q, 1]
+        after = h > lo or (turn[q, 2] == 1.0 and h == lo)
+        before = h < hi or (turn[q, 3] == 1.0 and h == hi)
+        inside = (after and before) if lo < hi else (after or before)
+        own = rx if turn[q, 4] == 0.0 else ry
+        other = cx if turn[q, 6] == 0.0 else cy
+        side = own >= other if turn[q, 5] == 1.0 else own < other
+        if inside and side:
+            f1 = turn[q, 7]
+            if not last:
+                break
+    return f1
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -117,8 +138,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
                 theta_ref: np.ndarray, trig: np.ndarray,
                 cand: np.ndarray, n_cand: int, cand_lo: int,
                 prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
-                used: np.ndarray, lo: np.ndarray, axis: np.ndarray,
-                value: np.ndarray) -> tuple[float, float, bool]:
+                used: np.ndarray, turn: np.ndarray) -> tuple[float, float, bool]:
     """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
 
     Candidates are ``cand[cand_lo : cand_lo + n_cand]`` (ascending), or, when ``n_cand < 0``,
@@ -128,6 +148,8 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     theta_max = prm[10]
     mode, scheme = iprm[0], iprm[1]
     vertical = iprm[4] == 1
+    arctan, arithmetic, printed22 = iprm[10] == 1, iprm[11] == 1, iprm[12] == 1
+    disp = iprm[13]
     px, py, pz, psi, theta = S[0, i], S[1, i], S[2, i], S[3, i], S[4, i]
     gi = group[i]
     dense = n_cand < 0
@@ -149,7 +171,9 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     best_s = np.inf
     best_j = rand_j = -1
     rx_ = ry_ = rz_ = 0.0
-    sin_s = cos_s = th_s = 0.0
+    sin_s = cos_s = th_s = ps_s = 0.0
+    wax = way = waz = wa_n = 0.0  # inverse-square sums inside both dispersion distances
+    wbx = wby = wbz = wb_n = 0.0
     for c in range(count):
         j = cand_lo + c if dense else cand[cand_lo + c]
         if j == i:
@@ -175,11 +199,23 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             qay += dy
             qaz += dz
             close_a += 1.0
+            if disp == 2 and d > COINCIDENT:
+                w = 1.0 / (d * d)
+                wax += w * dx
+                way += w * dy
+                waz += w * dz
+                wa_n += w
         if d < dmin_b:
             qbx += dx
             qby += dy
             qbz += dz
             close_b += 1.0
+            if disp == 2 and d > COINCIDENT:
+                w = 1.0 / (d * d)
+                wbx += w * dx
+                wby += w * dy
+                wbz += w * dz
+                wb_n += w
         if d < best_d:
             best_d = d
             best_j = j
@@ -192,6 +228,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
         sin_s += trig[1, j]
         cos_s += trig[0, j]
         th_s += S[4, j]
+        ps_s += S[3, j]
     if al_n > 0:
         ax, ay, az = ax / al_n, ay / al_n, az / al_n
     mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
@@ -209,7 +246,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
         pref, tref = psi_ref[i], theta_ref[i]
     else:
         pref, tref = psi, theta
-    f1 = _turn_direction(pref, rx, ry, cx, cy, lo, axis, value)
+    f1 = _turn_direction(pref, rx, ry, cx, cy, turn, iprm[14] == 1)
     f2 = 1.0 if rz >= cz else -1.0
     psi_av = _wrap(pref + f1 * PI / 2)
     theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
@@ -222,8 +259,12 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     near = mode == 2 and alien and adist <= rho_exp  # ICA: d1 inside rho_exp, else d2
     if near or mode != 2:
         qx, qy, qz, close_n = qax, qay, qaz, close_a
+        wx, wy, wz, w_n = wax, way, waz, wa_n
+        dmin_now = dmin_a
     else:
         qx, qy, qz, close_n = qbx, qby, qbz, close_b
+        wx, wy, wz, w_n = wbx, wby, wbz, wb_n
+        dmin_now = dmin_b
     if mode == 0:
         w_av = 0.0
         alien = False
@@ -244,7 +285,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             cnt = own_n - close_n
             tx, ty, tz = ((ox - qx) / cnt, (oy - qy) / cnt, (oz - qz) / cnt) if cnt > 0 \
                 else (0.0, 0.0, 0.0)
-        p_t, t_t, act = _toward(tx, ty, tz, cnt > 0, vertical)
+        p_t, t_t, act = _toward(tx, ty, tz, cnt > 0, vertical, arctan)
         if act:
             dpsi += w_c * _wrap(p_t - psi)
             dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
@@ -256,7 +297,16 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
         sy = ny / hn if hn > 0 else 0.0
         sx += rx_ / hr if hr > 0 else 1.0
         sy += ry_ / hr if hr > 0 else 0.0
-        p_t = math.atan2(ny, nx) if math.hypot(sy, sx) < 1e-12 else math.atan2(sy, sx)
+        if arctan or arithmetic:
+            pn = _azimuth(nx, ny, arctan)
+            pr = pn if same else _azimuth(rx_, ry_, arctan)
+            if arithmetic:
+                p_t = 0.5 * (pn + pr)
+            else:
+                ssum, csum = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
+                p_t = pn if math.hypot(ssum, csum) < 1e-12 else math.atan2(ssum, csum)
+        else:
+            p_t = math.atan2(ny, nx) if math.hypot(sy, sx) < 1e-12 else math.atan2(sy, sx)
         if vertical:
             en = math.atan2(nz, hn)
             t_t = 0.5 * (en + (en if same else math.atan2(rz_, hr)))
@@ -266,21 +316,39 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
         dtheta += W1 * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[2]:  # homing (20)-(21)
         p_t, t_t, act = _toward(home[0, i] - px, home[1, i] - py, home[2, i] - pz, True,
-                                vertical)
+                                vertical, arctan)
         if act:
             dpsi += W2 * _wrap(p_t - psi)
             dtheta += W2 * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[3]:  # dispersion (22)-(23)
-        if close_n > 0:
-            tx, ty, tz = -(qx / close_n), -(qy / close_n), -(qz / close_n)
+        if disp == 0:
+            has = close_n > 0
+            if has:
+                tx, ty, tz = qx / close_n, qy / close_n, qz / close_n
+            else:
+                tx, ty, tz = 0.0, 0.0, 0.0
+        elif disp == 1:
+            has = best_d < dmin_now
+            tx, ty, tz = (nx, ny, nz) if has else (0.0, 0.0, 0.0)
         else:
-            tx, ty, tz = -0.0, -0.0, -0.0
-        p_t, t_t, act = _toward(tx, ty, tz, close_n > 0, vertical)
+            has = w_n > 0
+            if has:
+                tx, ty, tz = wx / w_n, wy / w_n, wz / w_n
+            else:
+                tx, ty, tz = 0.0, 0.0, 0.0
+        if printed22:  # (22) as printed: the azimuth of (dx, -dy), the elevation away
+            tx, ty, tz = tx, -ty, -tz
+        else:
+            tx, ty, tz = -tx, -ty, -tz
+        p_t, t_t, act = _toward(tx, ty, tz, has, vertical, arctan)
         if act:
             dpsi += W3 * _wrap(p_t - psi)
             dtheta += W3 * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[4] and own_n > 0:  # alignment (24)-(25)
-        p_t = psi if math.hypot(sin_s, cos_s) < 1e-12 else math.atan2(sin_s, cos_s)
+        if arithmetic:
+            p_t = ps_s / own_n
+        else:
+            p_t = psi if math.hypot(sin_s, cos_s) < 1e-12 else math.atan2(sin_s, cos_s)
         t_t = th_s / own_n
         on = W4
         dpsi += on * _wrap(p_t - psi)
@@ -489,7 +557,7 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
 def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                  evaluate: bool, Y, seen, group, label, home, keys, psi_ref, theta_ref,
                  trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
-                 w_alien, used, lo, axis, value, eta, alien_now, K) -> None:
+                 w_alien, used, turn, eta, alien_now, K) -> None:
     """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
     V = prm[0]
     for i in range(lo_i, hi_i):
@@ -499,7 +567,7 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
             lo_c = base if dense else cand_start[i]
             eh, ev, al = uav_command(i, Y, seen, group, label, keys[k, i], home, psi_ref,
                                      theta_ref, trig, cand_buf, n_c, lo_c, prm,
-                                     iprm, w_nom, w_alien, used, lo, axis, value)
+                                     iprm, w_nom, w_alien, used, turn)
             eta[0, i] = eh
             eta[1, i] = ev
             if stage == 0:
@@ -545,7 +613,7 @@ _update_chunk = _jit(_copy(_update.py_func, "_update_chunk"))
 
 
 def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, prm, iprm,
-             w_nom, w_alien, used, lo, axis, value, min_sep, min_between, contacts,
+             w_nom, w_alien, used, turn, min_sep, min_between, contacts,
              n_contacts, cand_buf):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
     needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats).
@@ -583,8 +651,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
                                   evaluate)
                     _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, seen, group,
                                  label, home, keys, psi_ref, theta_ref, trig, cand_start,
-                                 cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, lo,
-                                 axis, value, eta, alien_now, K)
+                                 cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn, eta, alien_now, K)
                 _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
         return 0
     chunks = (M + CHUNK - 1) // CHUNK
@@ -641,7 +708,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
                 _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
                              evaluate, Y, seen, group, label, home, keys, psi_ref, theta_ref,
                              trig, cand_start, cand_count, cand_buf, prm, iprm,
-                             w_nom, w_alien, used, lo, axis, value, eta, alien_now, K)
+                             w_nom, w_alien, used, turn, eta, alien_now, K)
         for q in prange(chunks):
             _update_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), dt, theta_max, S, K, engaged,
                     alien_now)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swarmstab.stability.angles import circular_mean, direction_angles
+from swarmstab.stability.angles import azimuth, circular_mean, direction_angles
 
 #: Offsets shorter than this have no direction: a rule aimed at them is inactive
 #: (coincident UAVs, R = 0).
@@ -131,24 +131,47 @@ class RuleTargets:
     active: np.ndarray
 
 
-def toward(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
-    """Pursue the point at ``offset`` (shape ``(3, M)``): (12)-(13), (20)-(21).
+@dataclass(frozen=True)
+class Readings:
+    """How the rules read the paper where it is ambiguous (the scenario's fields of the same
+    names; :class:`~swarmstab.stability.scenario.Scenario` documents each level)."""
+
+    azimuth: str = "atan2"
+    angle_mean: str = "circular"
+    eq22: str = "corrected"
+    dispersion: str = "centroid"
+
+    @classmethod
+    def of(cls, scenario: object) -> Readings:
+        """The readings of a scenario."""
+        return cls(**{name: getattr(scenario, name) for name in
+                      ("azimuth", "angle_mean", "eq22", "dispersion")})
+
+
+def toward(offset: np.ndarray, active: np.ndarray, reading: str = "atan2") -> RuleTargets:
+    """Pursue the point at ``offset`` (shape ``(3, M)``): (12)-(13), (20)-(21); ``reading``
+    is the azimuth reading (:func:`~swarmstab.stability.angles.azimuth`).
 
     A point at zero distance has no direction: the rule is then inactive.
     """
-    psi, theta = direction_angles(offset[0], offset[1], offset[2])
+    psi, theta = direction_angles(offset[0], offset[1], offset[2], reading)
     length = np.sqrt(offset[0] ** 2 + offset[1] ** 2 + offset[2] ** 2)
     return RuleTargets(psi, theta, active & (length > COINCIDENT))
 
 
-def away(offset: np.ndarray, active: np.ndarray) -> RuleTargets:
-    """Move away from the point at ``offset``: dispersion (22)-(23), atan2 reading."""
-    return toward(-offset, active)
+def away(offset: np.ndarray, active: np.ndarray, readings: Readings = Readings()
+         ) -> RuleTargets:
+    """Move away from the point at ``offset``: dispersion (22)-(23). With ``eq22 =
+    'printed'`` the azimuth is that of ``(dx, -dy)`` (the printed ratio), the elevation away."""
+    if readings.eq22 == "printed":
+        return toward(offset * np.array([[1.0], [-1.0], [-1.0]]), active, readings.azimuth)
+    return toward(-offset, active, readings.azimuth)
 
 
-def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: np.ndarray
-              ) -> RuleTargets:
-    """(14)-(19): circular mean of the directions to the nearest and a random neighbour.
+def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: np.ndarray,
+              readings: Readings = Readings()) -> RuleTargets:
+    """(14)-(19): mean of the directions to the nearest and a random neighbour (the
+    circular mean, or with ``readings`` the arithmetic mean and/or arctan azimuths).
 
     Inactive with no neighbour, or when the nearest one coincides with the UAV.
     """
@@ -159,6 +182,13 @@ def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: n
     r_idx = np.where(random >= 0, random, n_idx)
     dn, dr = np.take(p.D, n_idx, axis=1), np.take(p.D, r_idx, axis=1)
     hn, hr = np.hypot(dn[0], dn[1]), np.hypot(dr[0], dr[1])
+    theta = 0.5 * (np.arctan2(dn[2], hn) + np.arctan2(dr[2], hr))
+    if readings.azimuth != "atan2" or readings.angle_mean != "circular":
+        pn, pr = azimuth(dn[0], dn[1], readings.azimuth), azimuth(dr[0], dr[1], readings.azimuth)
+        if readings.angle_mean == "arithmetic":
+            return RuleTargets(0.5 * (pn + pr), theta, active)
+        return RuleTargets(circular_mean(np.sin(pn) + np.sin(pr), np.cos(pn) + np.cos(pr), pn),
+                           theta, active)
     # circular mean of the two azimuths = direction of the sum of their unit vectors
     sx = np.divide(dn[0], hn, out=np.ones_like(hn), where=hn > 0)
     sy = np.divide(dn[1], hn, out=np.zeros_like(hn), where=hn > 0)
@@ -166,12 +196,13 @@ def following(p: Perception, nearest: np.ndarray, random: np.ndarray, own_psi: n
     sy += np.divide(dr[1], hr, out=np.zeros_like(hr), where=hr > 0)
     psi_n = np.arctan2(dn[1], dn[0])
     psi = circular_mean(sy, sx, psi_n)
-    theta = 0.5 * (np.arctan2(dn[2], hn) + np.arctan2(dr[2], hr))
     return RuleTargets(psi, theta, active)
 
 
-def alignment(p: Perception, psi: np.ndarray, theta: np.ndarray) -> RuleTargets:
-    """(24)-(25): circular mean heading and mean pitch of the neighbours (all pairs of ``p``)."""
+def alignment(p: Perception, psi: np.ndarray, theta: np.ndarray, mean: str = "circular"
+              ) -> RuleTargets:
+    """(24)-(25): mean heading (circular, or ``arithmetic`` as printed) and mean pitch of the
+    neighbours (all pairs of ``p``)."""
     idx, j = p.I, p.J
     count = np.bincount(idx, minlength=p.size).astype(float)
     s = segment_sum(idx, np.sin(psi)[j], p.size)
@@ -179,6 +210,10 @@ def alignment(p: Perception, psi: np.ndarray, theta: np.ndarray) -> RuleTargets:
     t = segment_sum(idx, theta[j], p.size)
     active = count > 0
     mean_theta = np.divide(t, count, out=np.zeros(p.size), where=active)
+    if mean == "arithmetic":
+        total = segment_sum(idx, psi[j], p.size)
+        return RuleTargets(np.divide(total, count, out=psi.copy(), where=active), mean_theta,
+                           active)
     return RuleTargets(circular_mean(s, c, psi), mean_theta, active)
 
 
@@ -187,9 +222,10 @@ class Neighbourhood:
     """What the rules of one evaluation see, shared by all of them.
 
     ``own`` holds the own-group pairs within rho; ``own_sum``/``own_n`` their offset sums and
-    counts, ``close_sum``/``close_n`` those closer than the dispersion distance, ``to_home`` the
-    offset to the homing source (all component-first ``(3, M)``); ``psi``/``theta`` the UAVs'
-    angles; ``keys``/``labels`` the following rule's draw; ``cohesion_zone`` the scenario's.
+    counts, ``close_sum``/``close_n`` those closer than the dispersion distance (``close``:
+    which pairs of ``own`` they are), ``to_home`` the offset to the homing source (all
+    component-first ``(3, M)``); ``psi``/``theta`` the UAVs' angles; ``keys``/``labels`` the
+    following rule's draw; ``cohesion_zone`` and ``readings`` the scenario's.
     """
 
     own: Perception
@@ -203,34 +239,62 @@ class Neighbourhood:
     keys: np.ndarray
     labels: np.ndarray
     cohesion_zone: str
+    close: np.ndarray
+    readings: Readings
 
 
 def cohesion_targets(n: Neighbourhood) -> RuleTargets:
     """(12)-(13): pursue the centroid of the neighbours (beyond d_min, or all of them)."""
     if n.cohesion_zone == "all":
-        return toward(as_mean(n.own_sum, n.own_n), n.own_n > 0)
+        return toward(as_mean(n.own_sum, n.own_n), n.own_n > 0, n.readings.azimuth)
     count = n.own_n - n.close_n
-    return toward(as_mean(n.own_sum - n.close_sum, count), count > 0)
+    return toward(as_mean(n.own_sum - n.close_sum, count), count > 0, n.readings.azimuth)
 
 
 def following_targets(n: Neighbourhood) -> RuleTargets:
     """(14)-(19): the nearest and a random neighbour."""
-    return following(n.own, nearest_pair(n.own), random_pair(n.own, n.keys, n.labels), n.psi)
+    return following(n.own, nearest_pair(n.own), random_pair(n.own, n.keys, n.labels), n.psi,
+                     n.readings)
 
 
 def homing_targets(n: Neighbourhood) -> RuleTargets:
     """(20)-(21): pursue the homing source."""
-    return toward(n.to_home, np.ones(n.psi.shape, dtype=bool))
+    return toward(n.to_home, np.ones(n.psi.shape, dtype=bool), n.readings.azimuth)
+
+
+def dispersion_point(n: Neighbourhood) -> tuple[np.ndarray, np.ndarray]:
+    """Offset to the point dispersion flees (``readings.dispersion``: the centroid of the
+    neighbours inside d_min (22), the nearest of them, or their inverse-square weighted
+    centroid) and whether there is one."""
+    kind = n.readings.dispersion
+    if kind == "centroid":
+        return as_mean(n.close_sum, n.close_n), n.close_n > 0
+    p = n.own
+    if kind == "nearest":
+        pick = nearest_pair(p)
+        has = pick >= 0
+        if p.D.shape[1] == 0:
+            return np.zeros((3, p.size)), has
+        idx = np.where(has, pick, 0)
+        has &= n.close[idx]
+        return np.where(has, np.take(p.D, idx, axis=1), 0.0), has
+    keep = n.close & (p.dist > COINCIDENT)
+    w = np.divide(1.0, p.dist * p.dist, out=np.zeros_like(p.dist), where=keep)
+    total = np.vstack([segment_sum(p.I, w * p.D[c], p.size) for c in range(3)])
+    weight = segment_sum(p.I, w, p.size)
+    return as_mean(total, weight), weight > 0
 
 
 def dispersion_targets(n: Neighbourhood) -> RuleTargets:
-    """(22)-(23): away from the centroid of the neighbours inside d_min."""
-    return away(as_mean(n.close_sum, n.close_n), n.close_n > 0)
+    """(22)-(23): away from the point of :func:`dispersion_point` (as printed: the centroid
+    of the neighbours inside d_min)."""
+    offset, has = dispersion_point(n)
+    return away(offset, has, n.readings)
 
 
 def alignment_targets(n: Neighbourhood) -> RuleTargets:
     """(24)-(25): the neighbours' mean heading and pitch."""
-    return alignment(n.own, n.psi, n.theta)
+    return alignment(n.own, n.psi, n.theta, n.readings.angle_mean)
 
 
 @dataclass(frozen=True)

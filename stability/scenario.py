@@ -25,6 +25,12 @@ SCHEMES = ("basic", "cohesion-enhancement", "conflict-free")
 REFERENCES = ("current", "original")
 INTEGRATORS = ("rk4", "sampled")
 SEARCHES = ("auto", "all-pairs", "kdtree")
+AZIMUTHS = ("atan2", "arctan")
+ANGLE_MEANS = ("circular", "arithmetic")
+EQ22_READINGS = ("corrected", "printed")
+DISPERSIONS = ("centroid", "nearest", "inverse-square")
+TURN_TABLES = ("prose", "printed-first", "printed-last")
+EQ31_READINGS = ("swapped", "printed")
 
 #: Most integrator steps one run may take (a horizon/dt beyond it is refused before any work).
 MAX_STEPS = 10**7
@@ -154,6 +160,31 @@ class Scenario:
     avoid_reference
         Heading/pitch that (27) and (29) turn from: ``current`` (as printed) or ``original``
         (the course held when the alien was first detected).
+    azimuth
+        How the pursuit rules (12), (14), (16), (20), (22) take an azimuth from an offset:
+        ``atan2`` (the quadrant kept; our reading) or ``arctan`` (the printed arctan of the
+        ratio, in (-pi/2, pi/2): a point behind the UAV reads as one ahead).
+    angle_mean
+        Mean of azimuths in following (18) and alignment (24): ``circular`` (our reading) or
+        ``arithmetic`` (as printed: wrong across +-pi).
+    eq22
+        Dispersion's direction: ``corrected`` (away from the point) or ``printed`` ((22) as
+        printed: the azimuth of ``(X_C - X_i, Y_i - Y_C)``, the direction to the point
+        mirrored about the x axis; the elevation (23) is away in both).
+    dispersion
+        The point dispersion moves away from (an extension beyond the paper's (22) for the
+        readings audit): ``centroid`` of the neighbours closer than d_min (22), the
+        ``nearest`` such neighbour, or their ``inverse-square`` weighted centroid (weights
+        ``1/r^2``: the classic separation sum; coincident pairs give no direction and are
+        left out).
+    turn_table
+        f_1 of (28): ``prose`` (the four-sector rule the prose describes; our reading) or
+        the printed rows evaluated in order with the first (``printed-first``) or the last
+        (``printed-last``) matching row winning; where no printed row matches, f_1 = 0 (no
+        avoidance turn).
+    eq31
+        ``swapped``: (31)'s d1 > d2 is required (section 5's d1 = 100, d2 = 200 read as
+        200 / 100); ``printed``: d1 and d2 are used as given (section 5's values allowed).
     boundary_h, boundary_v, w_c_boost
         Cohesion-enhancement scheme: beyond these horizontal / vertical distances from the
         centroid of its neighbours a UAV gets ``w_av = 0`` and ``w_c = w_c_boost``.
@@ -199,6 +230,12 @@ class Scenario:
     avoidance: str = "none"
     scheme: str = "basic"
     avoid_reference: str = "current"
+    azimuth: str = "atan2"
+    angle_mean: str = "circular"
+    eq22: str = "corrected"
+    dispersion: str = "centroid"
+    turn_table: str = "prose"
+    eq31: str = "swapped"
     boundary_h: float = 200.0
     boundary_v: float = 100.0
     w_c_boost: float = 0.8
@@ -231,7 +268,9 @@ class Scenario:
     CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
         "avoidance": AVOIDANCE, "cohesion_zone": COHESION_ZONES, "scheme": SCHEMES,
         "avoid_reference": REFERENCES, "integrator": INTEGRATORS,
-        "neighbour_search": SEARCHES,
+        "neighbour_search": SEARCHES, "azimuth": AZIMUTHS, "angle_mean": ANGLE_MEANS,
+        "eq22": EQ22_READINGS, "dispersion": DISPERSIONS, "turn_table": TURN_TABLES,
+        "eq31": EQ31_READINGS,
     }
 
     def __post_init__(self) -> None:
@@ -317,8 +356,9 @@ class Scenario:
                              f"{MAX_STIFFNESS}: the step is too long for the pursuit law")
 
     def _check_avoidance(self) -> None:
-        if self.avoidance == "ica" and not self.d1 > self.d2:
-            raise InputError(f"ICA needs d1 > d2 (31), got d1={self.d1!r}, d2={self.d2!r}")
+        if self.avoidance == "ica" and self.eq31 == "swapped" and not self.d1 > self.d2:
+            raise InputError(f"ICA needs d1 > d2 (31), got d1={self.d1!r}, d2={self.d2!r} "
+                             f"(eq31 = 'printed' uses them as given)")
         if self.avoidance == "ica" and self.rho_col is not None and self.rho_exp is not None \
                 and self.rho_col > self.rho_exp:
             raise InputError(f"ICA needs rho_col <= rho_exp, got rho_col={self.rho_col!r}, "

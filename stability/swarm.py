@@ -35,6 +35,7 @@ from swarmstab.stability.rules import (
     WEIGHT_INDEX,
     Neighbourhood,
     Perception,
+    Readings,
     as_mean,
     mean_offset,
     offset_sums,
@@ -183,6 +184,7 @@ class SwarmModel:
         self._pairs_cache: tuple[int, SplitPairs | None] = (-1, None)
         self._dense_pairs: SplitPairs | None = None
         self._kinematics = compiled.agent_kinematics()
+        self.readings = Readings.of(scenario)
         self.kdtree = uses_kdtree(self.N, scenario.neighbour_search, scenario.dense_limit)
 
     # --- neighbour pairs -----------------------------------------------------------------
@@ -247,12 +249,14 @@ class SwarmModel:
             own_offset=own_off, own_count=own_n, rho_col=sc.collision_range,
             rho_exp=sc.expansion_range, d_min=sc.d_min, d1=sc.d1, d2=sc.d2,
             boundary_h=sc.boundary_h, boundary_v=sc.boundary_v, theta_max=self.theta_max,
-            vertical=self.vertical,
+            vertical=self.vertical, turn_table=sc.turn_table,
         )
         # neighbours inside d_min (dispersion) and beyond it (cohesion's default zone)
-        close_sum, close_n = offset_sums(own, own.dist < av.d_min[own.I])
+        close = own.dist < av.d_min[own.I]
+        close_sum, close_n = offset_sums(own, close)
         hood = Neighbourhood(own, own_sum, own_n, close_sum, close_n, self.home - P, psi,
-                             theta, ctx.keys, self.label, sc.cohesion_zone)
+                             theta, ctx.keys, self.label, sc.cohesion_zone, close,
+                             self.readings)
         W = np.where(av.alien, self.w_alien[:, None], self.w_nominal[:, None])  # (6, M)
         W[WEIGHT_INDEX["w_c"]] = np.where(av.boost, sc.w_c_boost, W[WEIGHT_INDEX["w_c"]])
         w_av = W[WEIGHT_INDEX["w_av"]]

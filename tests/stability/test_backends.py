@@ -19,7 +19,19 @@ from hypothesis import strategies as st
 from swarmstab.derivations import agent
 from swarmstab.derivations.errors import InputError
 from swarmstab.stability import backends, compiled
-from swarmstab.stability.scenario import AVOIDANCE, PRESETS, SCHEMES, Group, Scenario, Weights
+from swarmstab.stability.scenario import (
+    ANGLE_MEANS,
+    AVOIDANCE,
+    AZIMUTHS,
+    DISPERSIONS,
+    EQ22_READINGS,
+    PRESETS,
+    SCHEMES,
+    TURN_TABLES,
+    Group,
+    Scenario,
+    Weights,
+)
 from swarmstab.stability.simulate import simulate
 
 pytestmark = pytest.mark.skipif(not backends.numba_available(), reason="numba does not import")
@@ -63,6 +75,12 @@ def test_every_preset_agrees(name, sigma):
     {"scheme": "conflict-free", "cohesion_zone": "all"},
     {"neighbour_search": "kdtree", "sigma": 40.0},
     {"avoidance": "ica", "neighbour_search": "kdtree"},
+    {"azimuth": "arctan", "eq22": "printed"},
+    {"angle_mean": "arithmetic", "weights": Weights(w_c=0.4, w_h=0.7, w_d=0.5, w_f=0.1,
+                                                    w_a=0.3)},
+    {"dispersion": "nearest", "d_min": 250.0, "turn_table": "printed-first"},
+    {"dispersion": "inverse-square", "avoidance": "ica", "d_min": 250.0,
+     "turn_table": "printed-last", "avoid_reference": "original"},
 ])
 def test_options_agree(extra):
     sc = replace(PRESETS["gca-3d"], horizon=20.0, record_every=4, **extra)
@@ -91,6 +109,10 @@ def scenarios(draw) -> Scenario:
             scheme=draw(st.sampled_from(SCHEMES)),
             avoid_reference=draw(st.sampled_from(["current", "original"])),
             cohesion_zone=draw(st.sampled_from(["beyond-d_min", "all"])),
+            azimuth=draw(st.sampled_from(AZIMUTHS)), angle_mean=draw(st.sampled_from(ANGLE_MEANS)),
+            eq22=draw(st.sampled_from(EQ22_READINGS)),
+            dispersion=draw(st.sampled_from(DISPERSIONS)),
+            turn_table=draw(st.sampled_from(TURN_TABLES)),
             sigma=draw(st.sampled_from([0.0, 10.0])),
             neighbour_search=draw(st.sampled_from(["all-pairs", "kdtree"])),
             integrator=draw(st.sampled_from(["rk4", "sampled"])),

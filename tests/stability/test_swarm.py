@@ -45,7 +45,13 @@ def _close_pair_scenario(**kw):
 
 @pytest.mark.parametrize("extra", [{}, {"scheme": "conflict-free", "sigma": 15.0},
                                    {"scheme": "cohesion-enhancement", "avoid_reference": "original",
-                                    "cohesion_zone": "all"}, {"avoidance": "ica"}])
+                                    "cohesion_zone": "all"}, {"avoidance": "ica"},
+                                   {"azimuth": "arctan", "eq22": "printed"},
+                                   {"angle_mean": "arithmetic", "dispersion": "nearest"},
+                                   {"dispersion": "inverse-square", "avoidance": "ica"},
+                                   {"turn_table": "printed-first", "d_min": 300.0},
+                                   {"turn_table": "printed-last", "avoid_reference": "original",
+                                    "dispersion": "nearest", "d_min": 300.0}])
 def test_vectorised_step_equals_the_python_loop_implementation(extra):
     """Second implementation: one RK4 step of the loop baseline, same inputs (rtol 1e-12)."""
     sc = _close_pair_scenario(**extra)
