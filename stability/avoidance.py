@@ -19,7 +19,6 @@ from swarmstab.derivations.avoidance import TURN_SECTORS
 from swarmstab.derivations.paper import TURN_TABLE_28
 from swarmstab.stability.angles import wrap
 
-
 #: Columns of a row of :func:`turn_rows`.
 TURN_COLUMNS = ("lo", "hi", "lo_inclusive", "hi_inclusive", "coordinate", "at_or_above",
                 "reference", "value")

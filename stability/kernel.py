@@ -651,7 +651,8 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
                                   evaluate)
                     _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, seen, group,
                                  label, home, keys, psi_ref, theta_ref, trig, cand_start,
-                                 cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn, eta, alien_now, K)
+                                 cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
+                                 eta, alien_now, K)
                 _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
         return 0
     chunks = (M + CHUNK - 1) // CHUNK
