@@ -285,6 +285,8 @@ def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
 def _claim_measured(c: dict) -> str:
     if c["measured"] is None:
         return "none"
+    if isinstance(c["measured"], list):
+        return ", ".join(_g(v, 3) for v in c["measured"])
     text = _g(c["measured"], 3)
     if c.get("interval"):
         lo, hi = c["interval"]
@@ -300,6 +302,7 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
     claims = claims_summary(res)
     agree1 = sum(1 for r in t1 if r["agree"])
     agree2 = sum(1 for r in t2 if r["agree"])
+    agree2w = sum(1 for r in t2 if r["agree_within"])
     grid = fig_dir / "table1_grid.svg"
     write_atomic(grid, lambda t: plot_table1_grid(t, t1))
     series = {}
@@ -336,16 +339,24 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
               caption="Table 7.1. Table 1, cell by cell.",
               classes=tuple("good" if r["agree"] else "bad" for r in t1)),
         Heading(3, "7.2 Table 2: position noise"),
-        Para(f"Success: the closest approach between groups stays above 20 m and every group's "
-             f"C_max below the sensor range. Ours (success in at least half of the runs) "
-             f"agrees with the paper in {agree2} of {len(t2)} cells."),
-        Table(("method", "sigma (m)", "success [95% CI]", "ours", "paper",
+        Para(f"Success: D_min stays above 20 m and every group's C_max below the sensor range; "
+             f"ours is success in at least half of the runs. D_min is read both ways: by the "
+             f"paper's definition (the smallest distance between two UAVs of one group, at the "
+             f"recorded frames) ours agrees with the paper in {agree2w} of {len(t2)} cells; by "
+             f"the closest approach between groups (every step), in {agree2} of {len(t2)}."),
+        Table(("method", "sigma (m)", "paper", "within a group: success [95% CI]", "ours",
+               "median D_min within (m)", "between groups: success [95% CI]", "ours",
                "collision-free runs", "runs"),
-              tuple((r["method"], _g(r["sigma"]), f"{_g(r['success_fraction'], 2)} "
-                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]", r["ours"], r["paper"],
+              tuple((r["method"], _g(r["sigma"]), r["paper"],
+                     f"{_g(r['success_fraction_within'], 2)} [{_g(r['ci_low_within'], 2)}, "
+                     f"{_g(r['ci_high_within'], 2)}]", r["ours_within"],
+                     _g(r["median_d_min_within"], 3),
+                     f"{_g(r['success_fraction'], 2)} "
+                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]", r["ours"],
                      _g(r["collision_free_fraction"], 2), str(r["seeds"])) for r in t2),
-              caption="Table 7.2. Table 2, cell by cell.",
-              classes=tuple("good" if r["agree"] else "bad" for r in t2)),
+              caption="Table 7.2. Table 2, cell by cell, with both readings of D_min (the "
+              "row is marked by the paper's reading).",
+              classes=tuple("good" if r["agree_within"] else "bad" for r in t2)),
         Heading(3, "7.3 Figure 14: flock size against the weights"),
         Para("One group without aliens; the flock size is the mean distance of its UAVs from "
              "its centroid over the second half of the run."),

@@ -14,7 +14,16 @@ import sys
 from pathlib import Path
 
 from swarmstab.stability.outputs import write_atomic
-from swarmstab.validation import basins, census, eigen_fit, nuav, orbits, radius, reproduce
+from swarmstab.validation import (
+    basins,
+    census,
+    eigen_fit,
+    nuav,
+    orbits,
+    radius,
+    readings,
+    reproduce,
+)
 from swarmstab.validation.provenance import code_version
 from swarmstab.validation.runner import Row, Task, run_tasks
 
@@ -48,6 +57,10 @@ def experiment_tasks(name: str, quick: bool) -> list[Task]:
         return orbits.neutral_tasks(quick=quick)
     if name == "basins":
         return basins.tasks(quick=quick, slices=("headings",) if quick else basins.SLICES)
+    if name == "readings":
+        kwargs = {"budget": readings.BUDGET, "quick": False, "factors": None} if not quick \
+            else {"budget": 10, "quick": True, "factors": list(readings.QUICK_REPORT_FACTORS)}
+        return [Task("audit", readings.audit_rows, kwargs)]
     if not quick:
         return reproduce.tasks(name, quick=False)
     tasks = reproduce.tasks(name, quick=True, seeds=2)
@@ -85,6 +98,16 @@ def writable_dir() -> Path:
     root = os.environ.get("SWARMSTAB_CACHE_DIR") or platformdirs.user_cache_dir(
         "swarmstab", appauthor=False)
     return Path(root) / "results"
+
+
+def journal_dir(name: str, quick: bool) -> Path:
+    """Where an experiment that runs its own sweep journals its tasks (the user cache
+    directory, never the checkout): a rebuild interrupted there resumes."""
+    import platformdirs
+
+    root = os.environ.get("SWARMSTAB_CACHE_DIR") or platformdirs.user_cache_dir(
+        "swarmstab", appauthor=False)
+    return Path(root) / "journals" / f"{name}-{'quick' if quick else 'report'}"
 
 
 def _read(path: Path) -> dict | None:
@@ -139,7 +162,12 @@ def load_or_compute(name: str, quick: bool, jobs: int = 1,
         reason = "code changed" if old.get("code_version") != provenance["code_version"] \
             else "tasks changed"
     print(f"report: {name}: recomputing {len(tasks)} tasks ({reason})", file=sys.stderr)
-    rows = run_tasks(name, tasks, None, jobs=jobs, progress=None, scheduler=scheduler)
+    if len(tasks) == 1 and getattr(tasks[0].fn, "runs_own_sweep", False):
+        # an experiment that runs its own sweep: it gets the pool and a journal to resume from
+        rows = tasks[0].fn(**tasks[0].kwargs, jobs=jobs, scheduler=scheduler,
+                           out=journal_dir(name, quick))
+    else:
+        rows = run_tasks(name, tasks, None, jobs=jobs, progress=None, scheduler=scheduler)
     target = writable_dir()
     target.mkdir(parents=True, exist_ok=True)
     write_atomic(target / filename, lambda p: p.write_text(json.dumps(

@@ -302,3 +302,31 @@ def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xla
     ax.legend(fontsize=8)
     fig.tight_layout()
     _save(fig, path)
+
+
+def plot_factor_effects(path: Path, factors: list[dict]) -> None:
+    """The readings audit's screen: each factor's effect (second level minus first) on the
+    overall agreement and on Table 1 agreement, with Lenth's 95 % margin as whiskers."""
+    plt = _pyplot()
+    rows = [f for f in factors if f.get("agreement")]
+    fig, axes = plt.subplots(1, 2, figsize=(9.5, 0.32 * len(rows) + 1.6), sharey=True)
+    y = np.arange(len(rows))[::-1]
+    labels = [f"{f['factor']}: {f['screened_levels'][0]} -> {f['screened_levels'][1]}"
+              for f in rows]
+    colour = {"reading": "#337ab7", "unstated": "#f0ad4e", "variant": "#5cb85c"}
+    for ax, key, title in zip(axes, ("agreement", "table1_agree"),
+                              ("all items", "Table 1 cells"), strict=True):
+        eff = np.array([f[key]["effect"] for f in rows])
+        half = np.array([f[key]["ci_high"] - f[key]["effect"] for f in rows])
+        ax.barh(y, eff, xerr=half, color=[colour[f["kind"]] for f in rows], capsize=2,
+                error_kw={"lw": 0.8})
+        ax.axvline(0.0, color="black", lw=0.8)
+        ax.set(title=f"effect on the fraction of {title} agreeing",
+               xlabel="change in agreement (fraction)")
+        ax.grid(axis="x", lw=0.3)
+    axes[0].set_yticks(y, labels, fontsize=7)
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in colour.values()]
+    fig.legend(handles, ["reading of a printed item", "unstated parameter",
+                         "documented variant"], loc="lower center", ncol=3, fontsize=8)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    _save(fig, path)

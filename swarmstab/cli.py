@@ -361,6 +361,10 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from swarmstab.validation.runner import run_tasks
 
     _use_backend(args)
+    if args.what == "readings":
+        return _cmd_readings(args)
+    if args.budget is not None or args.factors is not None:
+        raise InputError("--budget and --factors belong to 'reproduce readings'")
     out = _experiment_dir(args)
     if out is None and args.what == "figures":
         raise InputError("reproduce figures needs --out DIR")
@@ -398,6 +402,49 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     for c in claims:
         print(f"claim {c['claim']}: {'holds' if c['holds'] else 'does not hold'} "
               f"(measured {c['measured']}; {c['criterion']})")
+    return 0
+
+
+def _cmd_readings(args: argparse.Namespace) -> int:
+    """``reproduce readings``: the readings audit (:mod:`swarmstab.validation.readings`)."""
+    from swarmstab.stability.outputs import json_ready, write_text_atomic
+    from swarmstab.validation import readings
+
+    if args.seeds is not None:
+        raise InputError("reproduce readings: --seeds is fixed by the audit (20, --quick 3)")
+    out = _experiment_dir(args)
+    if out is None:
+        raise InputError("reproduce readings needs --out DIR (its journal makes it resumable)")
+    factors = None
+    if args.factors is not None:
+        factors = [f.strip() for f in args.factors.split(",") if f.strip()]
+        if not factors:
+            raise InputError(f"--factors must name at least one factor, got {args.factors!r}")
+        for name in factors:
+            if name not in readings.BY_NAME:
+                raise InputError(f"--factors: unknown factor {name!r}; factors: "
+                                 f"{', '.join(readings.BY_NAME)}")
+    budget = args.budget if args.budget is not None else (
+        readings.QUICK_BUDGET if args.quick else readings.BUDGET)
+    readings.screen_design(len(factors or readings.FACTORS), budget)  # refuse before any work
+    out.mkdir(parents=True, exist_ok=True)
+    with _sweep_client(args) as client:
+        doc = readings.run_audit(budget=budget, quick=args.quick, out=out, jobs=args.jobs,
+                                 factors=factors, progress=None if not args.quiet else False,
+                                 client=client)
+    write_text_atomic(out / "readings.json", json.dumps(json_ready(doc), indent=1,
+                                                          allow_nan=False))
+    from swarmstab.stability.outputs import write_atomic
+    from swarmstab.stability.plotting import plot_factor_effects
+    from swarmstab.validation.readings_text import summary_lines
+
+    write_atomic(out / "readings_effects.png", lambda p: plot_factor_effects(p, doc["factors"]))
+    if args.json:
+        _print_json(doc)
+        return 0
+    for line in summary_lines(doc):
+        print(line)
+    print(f"written to {out}: readings.json, readings_effects.png, the journals")
     return 0
 
 
@@ -608,7 +655,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
                        epilog="an interrupted run with --out resumes from the rows written")
     p.add_argument("what", choices=["table1", "table2", "fig14", "sensor-range", "sensitivity",
-                                    "encounters", "figures", "all"])
+                                    "encounters", "figures", "all", "readings"],
+                   help="an experiment; 'readings' is the readings audit (screen and refine "
+                   "every reading and unstated parameter; not part of 'all')")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows, side-by-side tables and figures")
     p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
@@ -617,6 +666,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Monte Carlo runs per cell")
     p.add_argument("--quick", action="store_true", help="reduced sizes (the CI versions)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--budget", type=_count("--budget", 2, 100_000), default=None,
+                   help="readings: most configurations to evaluate (default 64, --quick 24)")
+    p.add_argument("--factors", metavar="A,B,...", default=None,
+                   help="readings: screen only these factors (default all)")
     _backend_option(p)
     _scheduler_option(p)
     p.set_defaults(run=_cmd_reproduce)

@@ -10,9 +10,11 @@ Table 1 (:func:`table1_outcome`):
 * ``GCA`` (group-wise collision avoidance): neither.
 
 Table 2 (:func:`table2_success`), "in terms of D_min and C_max as the paper does": success when
-the minimum distance between UAVs of different groups stays above ``d_safe`` (the 20 m of
-section 5.3) and every group's C_max stays below the sensor range rho ("the group is said to
-be stable").
+D_min stays above ``d_safe`` (the 20 m of section 5.3) and every group's C_max stays below the
+sensor range rho ("the group is said to be stable"). D_min is read two ways, reported side by
+side: the paper's definition, "the minimum distance between two UAVs in a group"
+(:func:`min_within_groups`), and the minimum distance between UAVs of different groups (over
+every integrator step), which is what collision avoidance between clusters is about.
 """
 
 from __future__ import annotations
@@ -42,8 +44,14 @@ def table1_outcomes(result: SimulationResult, structure_radius: float = STRUCTUR
                            structure_radius) for b in range(len(result.seeds))]
 
 
-def table2_success(d_min_between: float, c_max: np.ndarray, rho: float,
+def table2_success(d_min: float, c_max: np.ndarray, rho: float,
                    d_safe: float = D_SAFE) -> bool:
-    """Success of one run from its smallest between-group distance (over every integrator
-    step) and its C_max series ``(F, G)``."""
-    return bool(d_min_between > d_safe and np.max(c_max) < rho)
+    """Success of one run from its D_min (either reading) and its C_max series ``(F, G)``."""
+    return bool(d_min > d_safe and np.max(c_max) < rho)
+
+
+def min_within_groups(result: SimulationResult) -> np.ndarray:
+    """Per run, the paper's D_min: the smallest distance between two UAVs of one group, over
+    the recorded frames and all groups (``inf`` where no group has two UAVs)."""
+    series = result.series["d_min_within"]  # (B, F, G), inf for a group of one
+    return np.min(series.reshape(series.shape[0], -1), axis=1)

@@ -10,6 +10,7 @@ boundary read from H_min / V_min (600 m / 300 m).
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import replace
 from typing import Any
 
@@ -19,10 +20,24 @@ from swarmstab.stability.scenario import PRESETS, Scenario, Weights
 from swarmstab.stability.simulate import simulate
 from swarmstab.validation import paper_data
 from swarmstab.validation.census import wilson
-from swarmstab.validation.outcomes import STRUCTURE_RADIUS, table1_outcomes, table2_success
+from swarmstab.validation.outcomes import (
+    D_SAFE,
+    STRUCTURE_RADIUS,
+    min_within_groups,
+    table1_outcomes,
+    table2_success,
+)
+from swarmstab.validation.readings_factors import configure
+from swarmstab.validation.readings_factors import structure_radius as configured_radius
 from swarmstab.validation.runner import Row, Task
 
+#: A configuration of the readings audit (:mod:`swarmstab.validation.readings_factors`):
+#: factor name -> level; ``None`` is today's readings.
+Levels = dict[str, int] | None
+
 SCHEMES = {1: "basic", 2: "cohesion-enhancement", 3: "conflict-free"}
+#: w_c of the flock-size curve against w_h that judges the claim of Figure 14(b).
+HOMING_W_C = 0.3
 CLASSES = ("C", "CA", "GCA")
 
 
@@ -32,18 +47,23 @@ def _fractions(labels: list[str], classes: tuple[str, ...]) -> dict[str, float]:
 
 def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: float = 2.0,
                 size: int = 6, structure_radius: float = STRUCTURE_RADIUS,
-                boundary: tuple[float, float] | None = None) -> list[Row]:
+                boundary: tuple[float, float] | None = None, readings: Levels = None
+                ) -> list[Row]:
     """One cell of Table 1: ``seeds`` runs of ``gca-3d`` at Z_D = ``z_offset``.
 
     ``ours`` is the most frequent class over the seeds; a tie goes to the worse outcome
     (C before CA before GCA). ``boundary`` overrides the cohesion-enhancement boundary
-    ``(horizontal, vertical)``.
+    ``(horizontal, vertical)``; ``readings`` applies a configuration of the readings audit
+    (its structure radius, if it sets one, replaces ``structure_radius``).
     """
     base = PRESETS["gca-3d"]
     bh, bv = boundary if boundary is not None else (base.boundary_h, base.boundary_v)
     sc = replace(base, z_offset=z_offset, scheme=SCHEMES[scheme], horizon=horizon, k=k,
                  groups=tuple(replace(g, size=size) for g in base.groups), boundary_h=bh,
                  boundary_v=bv)
+    sc = configure(sc, readings)
+    if readings and readings.get("structure_radius"):
+        structure_radius = configured_radius(readings)
     result = simulate(sc, seeds=list(range(seeds)))
     labels = table1_outcomes(result, structure_radius)
     frac = _fractions(labels, CLASSES)
@@ -55,34 +75,45 @@ def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: flo
              "fraction_C": frac["C"], "fraction_CA": frac["CA"], "fraction_GCA": frac["GCA"],
              "fraction_paper_outcome": labels.count(paper) / seeds,
              "ci_low_paper_outcome": lo, "ci_high_paper_outcome": hi,
-             "seeds": seeds, "first_seed": 0, "horizon": horizon, "gain": k,
-             "group_size": size, "structure_radius": structure_radius,
-             "boundary_h": bh, "boundary_v": bv}]
+             "seeds": seeds, "first_seed": 0, "horizon": horizon, "gain": sc.k,
+             "group_size": sc.groups[0].size, "structure_radius": structure_radius,
+             "boundary_h": sc.boundary_h, "boundary_v": sc.boundary_v}]
 
 
-def table2_cell(method: str, sigma: float, seeds: int, horizon: float) -> list[Row]:
-    """One cell of Table 2: GCA (``gca-3d``) or ICA (``ica-3d``) at noise ``sigma``."""
-    sc = replace(PRESETS["gca-3d" if method == "GCA" else "ica-3d"], sigma=sigma,
-                 horizon=horizon)
+def table2_cell(method: str, sigma: float, seeds: int, horizon: float,
+                readings: Levels = None) -> list[Row]:
+    """One cell of Table 2: GCA (``gca-3d``) or ICA (``ica-3d``) at noise ``sigma``, judged by
+    both readings of its D_min (:func:`~swarmstab.validation.outcomes.table2_success`): the
+    paper's, the smallest distance between two UAVs of one group (``*_within``), and the
+    smallest distance between UAVs of different groups (the columns without a suffix)."""
+    sc = configure(replace(PRESETS["gca-3d" if method == "GCA" else "ica-3d"], sigma=sigma,
+                           horizon=horizon), readings)
     result = simulate(sc, seeds=list(range(seeds)))
-    ok = [bool(table2_success(float(result.min_separation_between[b]), result.series["c_max"][b],
-                         sc.rho)) for b in range(seeds)]
-    frac = sum(ok) / seeds
-    lo, hi = wilson(sum(ok), seeds)
+    within = min_within_groups(result)
     paper = paper_data.table2()[(method, float(sigma))]
-    ours = frac >= 0.5
-    return [{"method": method, "sigma": sigma, "success_fraction": frac, "ci_low": lo,
-             "ci_high": hi, "ours": "Yes" if ours else "No", "paper": "Yes" if paper else "No",
-             "agree": ours == paper, "collision_free_fraction":
-             float(np.mean(result.collisions_between == 0)),
-             "median_min_between": float(np.median(result.min_separation_between)),
-             "seeds": seeds, "first_seed": 0, "horizon": horizon}]
+    row: Row = {"method": method, "sigma": sigma}
+    for suffix, d_min in (("", result.min_separation_between), ("_within", within)):
+        ok = [table2_success(float(d_min[b]), result.series["c_max"][b], sc.rho)
+              for b in range(seeds)]
+        lo, hi = wilson(sum(ok), seeds)
+        ours = sum(ok) / seeds >= 0.5
+        row.update({f"success_fraction{suffix}": sum(ok) / seeds, f"ci_low{suffix}": lo,
+                    f"ci_high{suffix}": hi, f"ours{suffix}": "Yes" if ours else "No",
+                    f"agree{suffix}": ours == paper})
+    fin = within[np.isfinite(within)]
+    row.update({"paper": "Yes" if paper else "No", "collision_free_fraction":
+                float(np.mean(result.collisions_between == 0)),
+                "median_min_between": float(np.median(result.min_separation_between)),
+                "median_d_min_within": float(np.median(fin)) if fin.size else None,
+                "seeds": seeds, "first_seed": 0, "horizon": horizon})
+    return [row]
 
 
-def fig14_point(w_c: float, w_d: float, w_h: float, seeds: int, horizon: float) -> list[Row]:
+def fig14_point(w_c: float, w_d: float, w_h: float, seeds: int, horizon: float,
+                readings: Levels = None) -> list[Row]:
     """Flock size (mean distance to the centroid, averaged over the second half of the run)
     of one group of the section 5.2 setting without aliens."""
-    base = PRESETS["gca-3d"]
+    base = configure(PRESETS["gca-3d"], readings)
     sc = replace(base, avoidance="none", groups=(base.groups[0],), horizon=horizon,
                  weights=Weights(w_c=w_c, w_d=w_d, w_h=w_h, w_f=base.weights.w_f, w_a=0.0))
     result = simulate(sc, seeds=list(range(seeds)))
@@ -94,7 +125,8 @@ def fig14_point(w_c: float, w_d: float, w_h: float, seeds: int, horizon: float) 
              "seeds": seeds, "first_seed": 0, "horizon": horizon}]
 
 
-def sensor_range_cell(method: str, rho: float, seeds: int, horizon: float) -> list[Row]:
+def sensor_range_cell(method: str, rho: float, seeds: int, horizon: float,
+                      readings: Levels = None) -> list[Row]:
     """Success (Table 1 class GCA for GCA with Scheme 3; no between-group collision for ICA)
     against the decision sensor range rho."""
     if method == "GCA":
@@ -102,9 +134,10 @@ def sensor_range_cell(method: str, rho: float, seeds: int, horizon: float) -> li
                                z_offset=20.0, horizon=horizon)
     else:
         sc = replace(PRESETS["ica-3d"], rho=rho, horizon=horizon)
+    sc = configure(sc, readings)
     result = simulate(sc, seeds=list(range(seeds)))
     if method == "GCA":
-        ok = [o == "GCA" for o in table1_outcomes(result)]
+        ok = [o == "GCA" for o in table1_outcomes(result, configured_radius(readings))]
     else:
         ok = [bool(c == 0) for c in result.collisions_between]
     lo, hi = wilson(sum(ok), seeds)
@@ -188,7 +221,7 @@ def trajectory_cases() -> dict[str, Scenario]:
     }
 
 
-def encounter_case(case: str) -> list[Row]:
+def encounter_case(case: str, readings: Levels = None) -> list[Row]:
     """One of the paper's trajectory figures, simulated with the scenario's own seed, and our
     outcome against the one its prose states (:func:`paper_data.figures`).
 
@@ -198,7 +231,7 @@ def encounter_case(case: str) -> list[Row]:
     """
     from swarmstab.validation.radius import classify
 
-    sc = trajectory_cases()[case]
+    sc = configure(trajectory_cases()[case], readings)
     paper = paper_data.figures()[case]
     result = simulate(sc)
     s = result.summary(0)
@@ -208,7 +241,7 @@ def encounter_case(case: str) -> list[Row]:
     elif paper["expected"] in ("avoided", "not avoided"):
         ours = "avoided" if result.collisions_between[0] == 0 else "not avoided"
     else:
-        ours = table1_outcomes(result)[0]
+        ours = table1_outcomes(result, configured_radius(readings))[0]
     within = [v for v in s["d_min_within"] if v is not None]
     return [{"case": case, "figure": paper["figure"], "expected": paper["expected"],
              "ours": ours, "agree": ours == paper["expected"],
@@ -252,12 +285,16 @@ def side_by_side(name: str, rows: list[Row]) -> str:
                          f"{'yes' if r['agree'] else 'no'} | {r['fraction_C']:.2f} / "
                          f"{r['fraction_CA']:.2f} / {r['fraction_GCA']:.2f} |")
     else:
-        lines = ["| method | sigma (m) | success fraction [95% CI] | ours | paper | agree |",
-                 "|---|---|---|---|---|---|"]
+        lines = ["| method | sigma (m) | paper | D_min within a group: success [95% CI] | ours "
+                 "| agree | D_min between groups: success [95% CI] | ours | agree |",
+                 "|---|---|---|---|---|---|---|---|---|"]
         for r in rows:
-            lines.append(f"| {r['method']} | {r['sigma']:g} | {r['success_fraction']:.2f} "
-                         f"[{r['ci_low']:.2f}, {r['ci_high']:.2f}] | {r['ours']} | "
-                         f"{r['paper']} | {'yes' if r['agree'] else 'no'} |")
+            lines.append(f"| {r['method']} | {r['sigma']:g} | {r['paper']} | "
+                         f"{r['success_fraction_within']:.2f} [{r['ci_low_within']:.2f}, "
+                         f"{r['ci_high_within']:.2f}] | {r['ours_within']} | "
+                         f"{'yes' if r['agree_within'] else 'no'} | "
+                         f"{r['success_fraction']:.2f} [{r['ci_low']:.2f}, {r['ci_high']:.2f}] "
+                         f"| {r['ours']} | {'yes' if r['agree'] else 'no'} |")
     return "\n".join(lines) + "\n"
 
 
@@ -289,16 +326,48 @@ def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
     for cid, method in (("gca-noise", "GCA"), ("ica-noise", "ICA")):
         rows = sorted((r for r in t2 if r["method"] == method), key=lambda r: r["sigma"])
         if rows:
-            limit = max([r["sigma"] for r in rows if r["ours"] == "Yes"], default=None)
+            limit = max([r["sigma"] for r in rows if r["ours_within"] == "Yes"], default=None)
+            between = max([r["sigma"] for r in rows if r["ours"] == "Yes"], default=None)
             out.append({"claim": cid, "source": claims[cid]["source"], "measured": limit,
                         "interval": None, "seeds": rows[0]["seeds"],
                         "holds": limit == float(claims[cid]["value"]),
-                        "criterion": "largest sigma (m) with success fraction >= 0.5"})
-    f14 = [r for r in results.get("fig14", []) if r["w_d"] == 0.5 and r["w_h"] == 0.5]
+                        "criterion": "largest sigma (m) with success fraction >= 0.5, D_min "
+                        "within a group (the paper's definition); by the between-group D_min "
+                        f"it is {between}"})
+    gca = sorted((r for r in t2 if r["method"] == "GCA"), key=lambda r: r["sigma"])
+    if gca:
+        above = [r["sigma"] for r in gca if (r["median_d_min_within"] or 0.0) > D_SAFE]
+        limit = max(above, default=None)
+        out.append({"claim": "gca-noise-dmin", "source": claims["gca-noise-dmin"]["source"],
+                    "measured": limit, "interval": None, "seeds": gca[0]["seeds"],
+                    "holds": limit is not None and limit >= float(
+                        claims["gca-noise-dmin"]["value"]),
+                    "criterion": f"largest sigma (m) with the median D_min within a group above "
+                    f"{D_SAFE:g} m"})
+    f14 = sorted((r for r in results.get("fig14", []) if r["w_d"] == 0.5 and r["w_h"] == 0.5),
+                 key=lambda r: r["w_c"])
     if f14:
         best = min(f14, key=lambda r: r["flock_size"])
         out.append({"claim": "fig14-w_c", "source": claims["fig14-w_c"]["source"],
                     "measured": best["w_c"], "interval": None, "seeds": best["seeds"],
                     "holds": 0.2 <= best["w_c"] <= 0.4,
                     "criterion": "w_c of the smallest flock at w_d = w_h = 0.5"})
+    if len(f14) >= 3:
+        i = f14.index(min(f14, key=lambda r: r["flock_size"]))
+        out.append({"claim": "fig14-trend", "source": claims["fig14-trend"]["source"],
+                    "measured": f14[i]["w_c"], "interval": None, "seeds": f14[0]["seeds"],
+                    "holds": 0 < i < len(f14) - 1,
+                    "criterion": "the smallest flock at an interior w_c of the curve at "
+                    "w_d = w_h = 0.5 (the size falls, then rises)"})
+    homing = {}
+    for r in results.get("fig14", []):
+        if r["w_d"] == 0.5 and r["w_c"] == HOMING_W_C:
+            homing[r["w_h"]] = r["flock_size"]
+    if len(homing) >= 3:
+        sizes = [homing[h] for h in sorted(homing)]
+        out.append({"claim": "fig14-homing", "source": claims["fig14-homing"]["source"],
+                    "measured": sizes, "interval": None, "seeds": f14[0]["seeds"] if f14 else None,
+                    "holds": all(a < b for a, b in itertools.pairwise(sizes)),
+                    "criterion": f"flock size (m) at w_h = {sorted(homing)} (w_c = "
+                    f"{HOMING_W_C:g}, w_d = 0.5) increasing"})
     return out
