@@ -53,7 +53,7 @@ from swarmstab.validation.evidence import settle_erratum
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
 EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
-               "sensor-range", "encounters", "orbits", "neutral", "basins")
+               "sensor-range", "encounters", "readings", "orbits", "neutral", "basins")
 
 
 def _g(x: float | None, digits: int = 4) -> str:
@@ -532,6 +532,131 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
     return out
 
 
+def _effect_text(e: dict | None, unit: str) -> str:
+    """An effect with its interval, ``*`` when it exceeds the margin."""
+    if e is None:
+        return "-"
+    mark = " *" if e["active"] else ""
+    return (f"{e['effect']:+.3f} [{e['ci_low']:+.2f}, {e['ci_high']:+.2f}]"
+            f"{' m' if unit == 'm' else ''}{mark}")
+
+
+def _tally(verdicts: list[dict], prefix: str) -> str:
+    """A table's or group's items by verdict, as a sentence."""
+    mine = [v for v in verdicts if v["item"].startswith(prefix)]
+    today = sum(1 for v in mine if v["verdict"].startswith("reproduced under today"))
+    other = sum(1 for v in mine if v["verdict"].startswith("reproduced under readings"))
+    unstated = sum(1 for v in mine if v["verdict"].startswith("depends"))
+    never = sum(1 for v in mine if v["verdict"].startswith("not reproducible"))
+    return (f"{today} of {len(mine)} reproduced under today's readings, {other} only under "
+            f"other readings, {unstated} only with other unstated parameters, {never} not "
+            f"reproducible under any reading tried")
+
+
+def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
+    """Section 9: the readings audit (:mod:`swarmstab.validation.readings`)."""
+    from swarmstab.stability.plotting import plot_factor_effects
+
+    d, nominal, best = doc["design"], doc["nominal"], doc["best"]
+    n_table1 = sum(1 for v in doc["verdicts"] if v["item"].startswith("table1"))
+    extras = ", ".join(d["one_at_a_time"]) or "none"
+    clear = "main effects are clear of two-factor interactions" if d["resolution"] == "IV" \
+        else "main effects may be aliased with two-factor interactions"
+    units = {s["score"]: s["unit"] for s in doc["scores"]}
+    path = fig_dir / "readings_effects.svg"
+    write_atomic(path, functools.partial(plot_factor_effects, factors=doc["factors"]))
+    keys = ("agreement", "table1_agree", "table2_agree", "table2_agree_between", "claims_hold",
+            "showcase_agree", "d_min_within")
+    heads = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_min between)",
+             "claims", "showcase", "D_min within (m)")
+
+    def score(r: dict, key: str) -> str:
+        return _g(r[key], 3)
+
+    out: list[Block] = [
+        Heading(2, "9. What it takes to reproduce section 5"),
+        Para(f"Each reading of an ambiguous or erroneous printed item, each parameter the paper "
+             f"leaves unstated, and two dispersion variants the paper does not print are "
+             f"factors (Table 9.1), screened in a {d['screen']} design of {d['screen_runs']} "
+             f"configurations (resolution {d['resolution']}: {clear}). Every configuration "
+             f"is scored on the whole of section 5 with {d['seeds']} seeds a cell: the "
+             f"{n_table1} cells of Table 1, the cells of Table 2 by both readings of D_min, "
+             f"the prose claims, the within-group D_min and the paper's showcase encounters. The "
+             f"factors with the largest effects ({', '.join(d['refined']) or 'none'}) are "
+             f"then refined in a full factorial around today's readings, and the levels "
+             f"beyond the second are tried one at a time ({extras}); "
+             f"{d['configurations']} configurations in all."),
+        Table(("factor", "kind", "levels (first: today's)", "what it changes"),
+              tuple((f["factor"], f["kind"], " / ".join(f["levels"]), f["text"])
+                    for f in doc["factors"]),
+              caption="Table 9.1. The factors of the audit."),
+        Figure(f"figures/{path.name}", "Figure 9.1. Effect of each factor (mean score at its "
+               "second level minus at its first, over the screen) on the fraction of all items "
+               "and of Table 1 cells that agree with the paper; whiskers: Lenth's 95 % margin."),
+        Table(("factor", *heads),
+              tuple((f["factor"], *(_effect_text(f[k], units[k]) for k in keys))
+                    for f in doc["factors"]),
+              caption="Table 9.2. Effects on every score, with Lenth's 95 % interval; * marks "
+              "an effect beyond the margin (fractions of items; D_min in m)."),
+    ]
+    if doc["refinement"]:
+        out.append(Table(("term", "all items", "Table 1", "Table 2 (D_min within)", "claims"),
+                         tuple((r["term"], *(f"{r[k]:+.3f}" for k in (
+                             "agreement", "table1_agree", "table2_agree", "claims_hold")))
+                               for r in doc["refinement"]),
+                         caption="Table 9.3. The full factorial around today's readings: main "
+                         "effects and two-factor interactions."))
+    out.append(Table(
+        ("configuration", "changes from today's readings", *heads[:6], "D_min within (m)"),
+        tuple((name, ", ".join(r["changes"]) or "none",
+               f"{r['agree_count']}/{r['items_count']} [{_g(r['agreement_ci'][0], 2)}, "
+               f"{_g(r['agreement_ci'][1], 2)}]",
+               *(score(r, k) for k in keys[1:6]), score(r, "d_min_within"))
+              for name, r in (("today's readings", nominal), ("best found", best))),
+        caption="Table 9.4. Today's readings against the configuration with the most items in "
+        "agreement (fractions; all items with a 95 % Wilson interval)."))
+    nd, bd = doc["nominal_detail"], doc["best_detail"]
+    out.append(Table(("Z_D (m)", "scheme", "paper", "today's readings", "best found"),
+                     tuple((_g(a["z_offset"]), str(a["scheme"]), a["paper"], a["ours"], b["ours"])
+                           for a, b in zip(nd["table1"], bd["table1"], strict=True)),
+                     caption="Table 9.5. Table 1, side by side with the paper.",
+                     classes=tuple("good" if b["agree"] else "bad" for b in bd["table1"])))
+    out.append(Table(("method", "sigma (m)", "paper", "today: within / between",
+                      "best: within / between", "median D_min within, today / best (m)"),
+                     tuple((a["method"], _g(a["sigma"]), a["paper"],
+                            f"{a['ours_within']} / {a['ours']}",
+                            f"{b['ours_within']} / {b['ours']}",
+                            f"{_g(a['median_d_min_within'], 3)} / "
+                            f"{_g(b['median_d_min_within'], 3)}")
+                           for a, b in zip(nd["table2"], bd["table2"], strict=True)),
+                     caption="Table 9.6. Table 2 by both readings of D_min, side by side with "
+                     "the paper.",
+                     classes=tuple("good" if b["agree_within"] else "bad" for b in bd["table2"])))
+    out.append(Table(("claim", "today's readings", "best found"),
+                     tuple((a["claim"], "holds" if a["holds"] else "does not hold",
+                            "holds" if b["holds"] else "does not hold")
+                           for a, b in zip(nd["claims"], bd["claims"], strict=True)),
+                     caption="Table 9.7. The prose claims."))
+    out.append(Table(("figure", "paper", "today's readings", "best found"),
+                     tuple((a["case"], a["expected"], a["ours"], b["ours"])
+                           for a, b in zip(nd["showcase"], bd["showcase"], strict=True)),
+                     caption="Table 9.8. The showcase encounters."))
+    verdicts = doc["verdicts"]
+    out.append(Para(
+        f"Verdicts. Table 1: {_tally(verdicts, 'table1')}. Table 2 (the paper's D_min): "
+        f"{_tally(verdicts, 'table2')}. Claims: {_tally(verdicts, 'claim')}. Showcase "
+        f"encounters: {_tally(verdicts, 'figure')}. An item counts as reproduced under a "
+        f"configuration when that configuration's majority outcome agrees with the paper; the "
+        f"configuration named is the one with the fewest changes that does."))
+    out.append(Table(("item", "verdict", "configurations reproducing it"),
+                     tuple((v["item"], v["verdict"], f"{v['reproduced_by']} of "
+                            f"{v['configurations']}") for v in verdicts),
+                     caption="Table 9.9. The verdict on each item of section 5."))
+    out.append(Code("swarmstab reproduce readings --out DIR --jobs 2 --json\n"
+                    "swarmstab reproduce readings --quick --out DIR --jobs 2"))
+    return out
+
+
 def readings_section() -> list[Block]:
     rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
     return [
@@ -591,6 +716,7 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
         *nuav_section(), *validation_section(results, fig_dir),
         *reproduction_section(results, fig_dir),
         *encounters_section(results["encounters"], fig_dir),
+        *audit_section(results["readings"][0], fig_dir),
         *attractors_section(results, fig_dir), *readings_section(),
     ]
     (out_dir / "derivation.md").write_text(to_markdown(blocks), encoding="utf-8")

@@ -119,10 +119,14 @@ def score_configuration(levels: dict[str, int], quick: bool = False) -> list[Row
         "d_min_within": gca0[0]["median_d_min_within"] if gca0 else None,
         "agreement": frac(list(items.values())),
         "agree_count": sum(items.values()), "items_count": len(items), "items": items,
-        "table1": [{k: r[k] for k in ("z_offset", "scheme", "ours", "paper", "agree")}
-                   for r in t1],
+        "table1": [{k: r[k] for k in ("z_offset", "scheme", "ours", "paper", "agree",
+                                       "fraction_paper_outcome", "ci_low_paper_outcome",
+                                       "ci_high_paper_outcome")} for r in t1],
         "table2": [{k: r[k] for k in ("method", "sigma", "paper", "ours_within", "agree_within",
-                                       "ours", "agree", "median_d_min_within")} for r in t2],
+                                       "success_fraction_within", "ci_low_within",
+                                       "ci_high_within", "ours", "agree", "success_fraction",
+                                       "ci_low", "ci_high", "median_d_min_within")}
+                   for r in t2],
         "claims": [{k: c[k] for k in ("claim", "measured", "holds")} for c in claims],
         "showcase": [{k: r[k] for k in ("case", "expected", "ours", "agree", "d_min_within")}
                      for r in shows],
@@ -211,9 +215,11 @@ def _summary(row: Row) -> Row:
     out = {k: row[k] for k in keep}
     lo, hi = wilson(int(row["agree_count"]), int(row["items_count"]))
     out["agreement_ci"] = [lo, hi]
-    for key, items in (("table1_agree", "table1"), ("table2_agree", "table2")):
+    for key, items in (("table1_agree", "table1"), ("table2_agree", "table2"),
+                       ("table2_agree_between", "table2"), ("claims_hold", "claims"),
+                       ("showcase_agree", "showcase")):
         n = len(row[items])
-        hits = round(float(row[key]) * n)
+        hits = round(float(row[key]) * n) if n else 0
         out[f"{key}_ci"] = list(wilson(hits, n))
     return out
 

@@ -69,6 +69,8 @@ def test_reduced_table1_cell():
 def test_reduced_table2_and_fig14_and_sensor_range():
     t2 = reproduce.table2_cell("ICA", 10.0, seeds=2, horizon=100.0)[0]
     assert 0.0 <= t2["success_fraction"] <= 1.0 and t2["paper"] == "Yes"
+    assert 0.0 <= t2["success_fraction_within"] <= 1.0
+    assert t2["agree_within"] == (t2["ours_within"] == t2["paper"])
     f = reproduce.fig14_point(0.3, 0.5, 0.5, seeds=2, horizon=100.0)[0]
     assert f["flock_size"] > 0
     s = reproduce.sensor_range_cell("GCA", 300.0, seeds=2, horizon=100.0)[0]
@@ -101,10 +103,34 @@ def test_claims_summary_is_plain_json():
                           "ci_low": np.float64(0.7), "ci_high": np.float64(0.97), "seeds": 20},
                          {"method": "GCA", "rho": 150.0, "success_fraction": np.float64(0.3),
                           "ci_low": np.float64(0.15), "ci_high": np.float64(0.52), "seeds": 20}],
-        "table2": [{"method": "GCA", "sigma": s, "ours": "Yes" if s <= 30 else "No",
+        "table2": [{"method": "GCA", "sigma": s, "ours_within": "Yes" if s <= 30 else "No",
+                    "ours": "Yes" if s <= 20 else "No",
+                    "median_d_min_within": 25.0 if s <= 30 else 15.0,
                     "seeds": 20} for s in (0.0, 10.0, 20.0, 30.0, 40.0)],
     }
     claims = {c["claim"]: c for c in json.loads(json.dumps(reproduce.claims_summary(fake)))}
     assert claims["ica-sensor-range"]["holds"] is False  # 0.9 success at 300 m contradicts it
     assert claims["gca-sensor-range"]["holds"] is False
     assert claims["gca-noise"]["holds"] is True and claims["gca-noise"]["measured"] == 30.0
+    assert "by the between-group D_min it is 20.0" in claims["gca-noise"]["criterion"]
+    assert claims["gca-noise-dmin"]["holds"] is True
+    assert claims["gca-noise-dmin"]["measured"] == 30.0
+
+
+def test_within_group_d_min_is_the_smallest_same_group_distance_of_the_frames():
+    """:func:`min_within_groups` against all pairs of the recorded states."""
+    from dataclasses import replace as _replace
+
+    from swarmstab.stability.scenario import PRESETS
+    from swarmstab.stability.simulate import simulate
+    from swarmstab.validation.outcomes import min_within_groups
+
+    sc = _replace(PRESETS["gca-3d"], horizon=30.0)
+    result = simulate(sc, seeds=[0, 1])
+    group = np.repeat(np.arange(len(sc.groups)), [g.size for g in sc.groups])
+    same = (group[:, None] == group[None, :]) & ~np.eye(len(group), dtype=bool)
+    for b in range(2):
+        P = result.states[b][..., :3]  # (F, N, 3)
+        d = np.linalg.norm(P[:, :, None, :] - P[:, None, :, :], axis=-1)
+        assert min_within_groups(result)[b] == pytest.approx(float(d[:, same].min()),
+                                                             rel=1e-12)
