@@ -48,7 +48,7 @@ from swarmstab.report.render import (
     to_markdown,
 )
 from swarmstab.stability.outputs import write_atomic
-from swarmstab.validation.evidence import settle_erratum
+from swarmstab.validation.evidence import audit_erratum, settle_erratum
 
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
@@ -455,7 +455,9 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
         Heading(2, "10. Attractors of the n-UAV pursuit"),
         Para("The paper says that under cohesion all UAVs settle on one circle at one altitude. "
              "The census (section 6.3) finds other ends; here the persistent non-circular ones "
-             "are refined into relative periodic orbits (the shape repeats after a period up "
+             "(for n = 3 the census's limit cycles, for n = 4 and 5 also its 'several radii', "
+             "which are slow orbits, not rigid configurations) are refined into relative "
+             "periodic orbits (the shape repeats after a period up "
              "to a rotation, a translation and a relabelling sigma of the UAVs) by Newton "
              "shooting on the derived closed loop with DOP853 at 1e-11, and their Floquet "
              "multipliers come from the variational equations with the derived Jacobian, "
@@ -474,9 +476,19 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
     ]
     settled = [r for r in res["orbits"] if not r.get("orbit")]
     if settled:
-        out.append(Para("Cases that did not end on a periodic orbit: " + "; ".join(
-            f"n = {r['n']} ({r['dims']}D, seed {r['seed']}): {r['outcome']}" for r in settled)
-            + "."))
+        def why(r: dict) -> str:
+            if r.get("shooting"):
+                return "shooting " + r["shooting"].split(":")[0]
+            if r.get("relative_equilibrium"):
+                near = " (within the 10 m collision radius)" if r.get(
+                    "within_collision_radius") else ""
+                return (f"a relative equilibrium, radii {', '.join(_g(x, 4) for x in r['radii'])}"
+                        f" m, closest pair {_g(r['closest_pair'], 3)} m{near}")
+            return "not settled"
+
+        out.append(Para("Census ends not refined into a periodic orbit: " + "; ".join(
+            f"n = {r['n']} ({r['dims']}D, seed {r['seed']}, {r['outcome']}): {why(r)}"
+            for r in settled) + "."))
     blocks = res["basins"]
     summary = basins.summarise(blocks)
     for s in dict.fromkeys(b["slice"] for b in blocks):
@@ -711,7 +723,8 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
              + f"Result sizes: {sizes}."),
         Contents(),
         *model_section(), *relative_section(),
-        *errata_section((settle_erratum(results["census"], results["orbits"]),)),
+        *errata_section((settle_erratum(results["census"], results["orbits"]),
+                         audit_erratum(results["readings"][0]))),
         *linear_section(),
         *nuav_section(), *validation_section(results, fig_dir),
         *reproduction_section(results, fig_dir),

@@ -411,7 +411,11 @@ W51 = Weights(w_c=0.5, w_h=0.7, w_d=0.5, w_av=0.0, w_f=0.12)
 W51_ALIEN = Weights(w_c=0.25, w_h=0.35, w_d=0.5, w_av=0.5, w_f=0.2)
 W52 = Weights(w_c=0.4, w_h=0.7, w_d=0.5, w_f=0.1, w_av=0.0)
 W52_ALIEN = Weights(w_c=0.2, w_h=0.35, w_d=0.5, w_f=0.2, w_av=0.5)
-GROUP_SIZE = 6  # unstated in the paper; its figures show a handful of UAVs per group
+#: UAVs per group: unstated in the paper (its figures show a handful). Four, chosen by the
+#: readings audit (report section 9, ``swarmstab reproduce readings``): with six a group's
+#: closest pair comes within a few metres, with four it stays above the 20 m that section 5.3
+#: reports for D_min, and more of section 5 agrees; Table 1 is unchanged.
+GROUP_SIZE = 4
 
 
 def _pair(dims: int, separation: float, heading_deg: float, lateral: float = 0.0,

@@ -30,4 +30,14 @@ def test_ranges_match():
 
 
 def test_no_placeholders():
-    assert "TIME_" not in README.read_text()
+    assert "TIME_" not in README.read_text() and "_TIME |" not in README.read_text()
+
+
+def test_readings_factors_match():
+    from swarmstab.validation.readings_factors import FACTORS
+
+    text = README.read_text()
+    for f in FACTORS:
+        levels = " / ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in f.levels)
+        unit = f" {f.unit}" if f.unit else ""
+        assert f"| `{f.name}` ({f.kind}) | {levels}{unit}: {f.text} |" in text, f.name

@@ -45,4 +45,48 @@ def settle_erratum(census: list[Row], orbits: list[Row]) -> ErratumResult:
     )
 
 
-__all__ = ["settle_erratum"]
+def audit_erratum(doc: dict) -> ErratumResult:
+    """Section 5's tables and claims against the readings audit
+    (:func:`swarmstab.validation.readings.run_audit`): reproduced under today's readings,
+    only under other readings or unstated parameters, or under none tried."""
+    verdicts = doc["verdicts"]
+
+    def count(prefix: str) -> str:
+        mine = [v for v in verdicts if v["item"].startswith(prefix)]
+        never = [v for v in mine if v["verdict"].startswith("not reproducible")]
+        today = [v for v in mine if v["verdict"].startswith("reproduced under today")]
+        return f"{len(today)} of {len(mine)} today, {len(never)} under no configuration"
+
+    never = [v["item"] for v in verdicts if v["verdict"].startswith("not reproducible")]
+    active = [f"{f['factor']} ({f['screened_levels'][0]} -> {f['screened_levels'][1]}: "
+              f"{f['agreement']['effect']:+.3f})" for f in doc["factors"]
+              if f["agreement"] and f["agreement"]["active"]]
+    nominal, best = doc["nominal"], doc["best"]
+    d = doc["design"]
+    size = next((f for f in doc["factors"] if f["factor"] == "group_size" and f["agreement"]),
+                None)
+    default = "" if size is None else (
+        f". The group size is unstated; the default of {size['screened_levels'][0]} UAVs a "
+        f"group was chosen by this audit: {size['screened_levels'][1]} a group change the "
+        f"agreement by {size['agreement']['effect']:+.3f} and the median within-group D_min by "
+        + ("-" if size["d_min_within"] is None else
+           f"{size['d_min_within']['effect']:+.3g} m") + " (the paper: above 20 m)")
+    return ErratumResult(
+        equation="section 5 tables and claims",
+        verdict="error" if never else "ambiguous",
+        printed="Tables 1 and 2 and the quantitative claims of section 5 (validation/data)",
+        derived=f"under today's readings {nominal['agree_count']} of {nominal['items_count']} "
+        f"items agree; the best of {d['configurations']} configurations tried "
+        f"({', '.join(best['changes']) or 'today'}) {best['agree_count']} of "
+        f"{best['items_count']}",
+        consequence=f"{len(never)} items are reproduced under no reading and no unstated "
+        f"parameter tried: {', '.join(never) or 'none'}. Factors whose effect on the "
+        f"agreement exceeds Lenth's margin: {', '.join(active) or 'none'}{default}",
+        evidence=f"readings audit, {d['screen']} (resolution {d['resolution']}) over "
+        f"{len(d['factors'])} factors, {d['seeds']} seeds a cell; Table 1: {count('table1')}; "
+        f"Table 2 (the paper's D_min): {count('table2')}; claims: {count('claim')}; showcase "
+        f"encounters: {count('figure')}",
+    )
+
+
+__all__ = ["audit_erratum", "settle_erratum"]

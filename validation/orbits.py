@@ -2,9 +2,9 @@
 multipliers, checked against the simulator and against the V/k scaling.
 
 :func:`orbit_case` runs one census start (the census's recipe, 2D or 3D, with the given seed),
-classifies its end, and, for a persistent non-circular motion ("limit cycle"), refines it into
-a relative periodic orbit by Newton shooting (:mod:`swarmstab.stability.orbits`). It then
-checks
+classifies its end, and, for a persistent non-circular motion ("limit cycle", or for n >= 4
+the slow motion the census calls "several radii"), refines it into a relative periodic orbit
+by Newton shooting (:mod:`swarmstab.stability.orbits`). It then checks
 
 * the simulator: started on the orbit, the fixed-step RK4 simulator stays on it over ten
   periods of the distances (largest deviation of a pairwise distance, m);
@@ -34,6 +34,17 @@ from swarmstab.validation.radius import classify
 from swarmstab.validation.runner import Row, Task
 
 HORIZON = 900.0
+#: Length (s, at V^2/k = 400 m; scaled with V/k) of the run the shooting guess of n >= 4 is
+#: taken from: their orbits are slow (periods of several hundred seconds, times the order of
+#: the relabelling), so the census run is too short to hold one recurrence.
+GUESS_HORIZON = 8000.0
+#: Fraction of the guess run skipped as transient.
+GUESS_SKIP = 0.25
+#: Largest relative difference between the converged period and the run's recurrence for the
+#: orbit to count as the run's own (else shooting found another orbit nearby).
+PERIOD_MATCH = 0.05
+#: Outcomes that are persistent motions, refined by shooting.
+MOVING = ("limit cycle", "several radii")
 #: Collision radius of the presets (m): the closest approach on an orbit is held against it.
 COLLISION_RADIUS = 10.0
 
@@ -123,36 +134,47 @@ def vertical_multipliers(orbit: orbits.OrbitResult) -> list[tuple[float, float]]
     return [(float(m.real), float(m.imag)) for m in mu]
 
 
-def orbit_case(n: int, V: float, k: float, seed: int | None, dims: int = 2) -> list[Row]:
+def orbit_case(n: int, V: float, k: float, seed: int | None, dims: int = 2,
+               outcome: str = "limit cycle") -> list[Row]:
     """The attractor of one census start (see the module docstring), as one row; without a
-    seed, the first seed (of 40) whose run ends on a limit cycle."""
+    seed, the first seed (of 40) whose census run ends on ``outcome``.
+
+    Persistent motions (:data:`MOVING`) are refined by shooting from the recurrences of the
+    run (for n >= 4 of a longer run, :data:`GUESS_HORIZON`); settled ends are reported as
+    relative equilibria (radii, closest pair: a merged circle has two UAVs at one point)."""
     searched = seed is None
     if seed is None:
-        seed = first_limit_cycle_seed(n, V, k, dims)
+        seed = first_seed_ending(n, V, k, dims, outcome)
         if seed is None:
             return [{"n": n, "dims": dims, "speed": V, "gain": k, "seed": None,
-                     "outcome": "no limit cycle in the first 40 seeds", "orbit": None}]
+                     "outcome": f"no {outcome} in the first 40 seeds", "orbit": None}]
     sc, run = census_run(n, V, k, seed, dims)
     keep = run.times >= (1 - WINDOW) * sc.horizon
     window = run.states[0, keep]
-    outcome, metrics = classify(window)
+    ended, metrics = classify(window)
     row: Row = {"n": n, "dims": dims, "speed": V, "gain": k, "seed": seed,
-                "seed_searched": searched, "horizon": sc.horizon, "outcome": outcome,
+                "seed_searched": searched, "horizon": sc.horizon, "outcome": ended,
                 "altitude_spread": metrics["altitude_spread"],
-                "max_pitch": metrics["max_pitch"], "orbit": None}
-    if outcome != "limit cycle":
+                "max_pitch": metrics["max_pitch"], "closest_pair": metrics["closest_pair"],
+                "orbit": None}
+    if ended not in MOVING:
         P = window[-1][:, :2]
         c = P.mean(axis=0)
         radii = np.hypot(*(P - c).T)
-        row.update({"relative_equilibrium": outcome != "unsettled",
+        row.update({"relative_equilibrium": ended != "unsettled",
                     "radii": sorted(float(r) for r in radii),
-                    "closest_pair": metrics["closest_pair"]})
+                    "within_collision_radius": metrics["closest_pair"] < COLLISION_RADIUS})
         return [row]
-    late = run.times >= 0.4 * sc.horizon  # past the transient, long enough for slow orbits
+    if n >= 4:
+        sc, run = census_run(n, V, k, seed, dims, horizon=GUESS_HORIZON * (V / k) / 20.0,
+                             record_every=10)
+        late = run.times >= GUESS_SKIP * sc.horizon
+    else:
+        late = run.times >= 0.4 * sc.horizon  # past the transient
     orbit, tried = None, []
     for x0, T, sigma, phi, shift in orbits.guess_candidates(run.times[late],
                                                             run.states[0, late], V, k,
-                                                            limit=6):
+                                                            limit=4 if n >= 4 else 6):
         try:
             candidate = orbits.analyse(x0, T, sigma, phi, shift, V, k)
         except CheckFailedError as exc:
@@ -160,13 +182,21 @@ def orbit_case(n: int, V: float, k: float, seed: int | None, dims: int = 2) -> l
             continue
         # an orbit of the run: its period near the recurrence (UAVs that merged, at distance
         # 0, stay merged: the orbit is then one of fewer distinct UAVs, flagged)
-        if abs(candidate.period / T - 1) < 0.2:
+        if abs(candidate.period / T - 1) < PERIOD_MATCH:
             orbit = candidate
             break
         tried.append(f"T = {T:.4g} s, sigma = {sigma}: converged to another orbit (period "
                      f"{candidate.period:.4g} s)")
     if orbit is None:
-        row["shooting"] = "did not converge from any recurrence of the run: " + "; ".join(tried)
+        P = run.states[0, late][..., :2]
+        iu = np.triu_indices(n, 1)
+        closest = float(np.linalg.norm(P[:, :, None] - P[:, None, :], axis=-1)[:, iu[0],
+                                                                              iu[1]].min())
+        row["closest_in_run"] = closest
+        row["shooting"] = "did not converge from any recurrence of the run" + (
+            f" (two UAVs come within {closest:.2g} m: where they meet, the direction to "
+            "pursue is undefined and the loop is singular)" if closest < 1.0 else "") + \
+            ": " + "; ".join(tried)
         return [row]
     d = orbit.as_dict()
     d["simulator_deviation_m"] = simulator_deviation(orbit)
@@ -210,25 +240,37 @@ def neutral_tasks(quick: bool = False) -> list[Task]:
     return [Task(f"eps={e:g}", neutral_case, {"epsilon": e}) for e in eps]
 
 
-def first_limit_cycle_seed(n: int, V: float, k: float, dims: int, seeds: int = 40) -> int | None:
-    """The first seed whose census run ends on a limit cycle (``None`` among ``seeds``)."""
+def first_seed_ending(n: int, V: float, k: float, dims: int, outcome: str = "limit cycle",
+                      seeds: int = 40) -> int | None:
+    """The first seed whose census run ends on ``outcome`` (``None`` among ``seeds``)."""
     for seed in range(seeds):
         sc, run = census_run(n, V, k, seed, dims, record_every=10)
         keep = run.times >= (1 - WINDOW) * sc.horizon
-        if classify(run.states[0, keep])[0] == "limit cycle":
+        if classify(run.states[0, keep])[0] == outcome:
             return seed
     return None
 
 
+#: The report's cases: (n, dims, the census outcome whose first seed is refined). For n = 4
+#: and 5 each non-circular outcome the census finds: the slow orbits on "several radii", the
+#: "limit cycles" (where two UAVs meet) and the circle with merged UAVs.
+CASES = ((3, 2, "limit cycle"), (3, 3, "limit cycle"),
+         (4, 2, "several radii"), (4, 2, "limit cycle"), (4, 2, "merged circle"),
+         (5, 2, "several radii"), (5, 2, "limit cycle"), (5, 2, "merged circle"))
+
+
 def tasks(quick: bool = False, V: float = 20.0, k: float = 1.0, n: int | None = None,
           seed: int | None = None) -> list[Task]:
-    """Orbit cases: n = 3 in 2D and 3D (or the one ``n``, in 2D), each at the given seed or
-    the first limit-cycle seed (:func:`first_limit_cycle_seed`). For n = 4 and 5 the census's
-    persistent motions involve UAVs that merge; shooting from them is slow and has not yet
-    converged to the census's attractor (``validate orbits --n 4`` reports what it finds)."""
-    cases = [(n, 2)] if n is not None else ([(3, 2)] if quick else [(3, 2), (3, 3)])
-    return [Task(f"n={m},dims={dims},seed={seed}", orbit_case,
-                 {"n": m, "V": V, "k": k, "seed": seed, "dims": dims}) for m, dims in cases]
+    """Orbit cases: :data:`CASES` (or, for one ``n``, its planar persistent motion: a limit
+    cycle for n = 3, the slow orbit of "several radii" beyond), each at the given seed or the
+    first seed ending on its outcome (:func:`first_seed_ending`)."""
+    if n is not None:
+        cases = [(n, 2, "limit cycle" if n <= 3 else "several radii")]
+    else:
+        cases = list(CASES[:1] if quick else CASES)
+    return [Task(f"n={m},dims={dims},outcome={what},seed={seed}", orbit_case,
+                 {"n": m, "V": V, "k": k, "seed": seed, "dims": dims, "outcome": what})
+            for m, dims, what in cases]
 
 
 #: Columns of ``swarmstab validate orbits`` as text.
@@ -237,6 +279,6 @@ TEXT_COLUMNS = (("n", "n"), ("dims", "dims"), ("seed", "seed"), ("outcome", "out
                 ("min distance (m)", "min_distance"), ("max distance (m)", "max_distance"),
                 ("stable", "stable"), ("shooting residual", "shooting_residual"))
 
-__all__ = ["census_run", "first_limit_cycle_seed", "neutral_case", "neutral_tasks", "orbit_case",
+__all__ = ["census_run", "first_seed_ending", "neutral_case", "neutral_tasks", "orbit_case",
            "scaling_check",
            "simulator_deviation", "tasks", "vertical_multipliers"]

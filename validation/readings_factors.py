@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from swarmstab.derivations.errors import InputError
-from swarmstab.stability.scenario import Scenario
+from swarmstab.stability.scenario import GROUP_SIZE, Scenario
 from swarmstab.validation.outcomes import STRUCTURE_RADIUS
 
 G = 9.80665  # m/s^2
@@ -110,7 +110,7 @@ FACTORS: tuple[Factor, ...] = (
            "azimuths (12), (14), (16), (20), (22): atan2, or arctan of the ratio as printed",
            _field("azimuth")),
     Factor("k", "unstated", (2.0, 1.0, 4.0), "pursuit gain k", _field("k"), "m/s^2/rad"),
-    Factor("group_size", "unstated", (6, 4, 8), "UAVs per group", _groups("size")),
+    Factor("group_size", "unstated", (GROUP_SIZE, 6, 8), "UAVs per group", _groups("size")),
     Factor("spread", "unstated", (150.0, 300.0), "initial spread of a group",
            _groups("spread"), "m"),
     Factor("min_spacing", "unstated", (40.0, 20.0), "initial minimum spacing",

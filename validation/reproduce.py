@@ -1,9 +1,11 @@
 """Reproductions of the paper's section 5: Table 1, Table 2, Figure 14 and the sensor-range
 claims, each as a Monte Carlo over seeds (one vectorised batch per cell) next to the paper.
 
-Parameters the paper leaves unstated are those of the presets (:mod:`swarmstab.stability.scenario`):
-gain k = 2, groups of 6, initial spread 150 m, collision radius 10 m, the cohesion-enhancement
-boundary 200 m / 100 m; the structure radius of the C/CA/GCA criterion is 300 m. The
+Parameters the paper leaves unstated are those of the presets
+(:mod:`swarmstab.stability.scenario`): gain k = 2, groups of 4 (chosen by the readings audit,
+:mod:`swarmstab.validation.readings`), initial spread 150 m, collision radius 10 m, the
+cohesion-enhancement boundary 200 m / 100 m; the structure radius of the C/CA/GCA criterion is
+300 m. The
 ``sensitivity`` task reruns Table 1 cells over k, group size, structure radius and the
 boundary read from H_min / V_min (600 m / 300 m).
 """
@@ -16,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from swarmstab.stability.scenario import PRESETS, Scenario, Weights
+from swarmstab.stability.scenario import GROUP_SIZE, PRESETS, Scenario, Weights
 from swarmstab.stability.simulate import simulate
 from swarmstab.validation import paper_data
 from swarmstab.validation.census import wilson
@@ -46,7 +48,7 @@ def _fractions(labels: list[str], classes: tuple[str, ...]) -> dict[str, float]:
 
 
 def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: float = 2.0,
-                size: int = 6, structure_radius: float = STRUCTURE_RADIUS,
+                size: int = GROUP_SIZE, structure_radius: float = STRUCTURE_RADIUS,
                 boundary: tuple[float, float] | None = None, readings: Levels = None
                 ) -> list[Row]:
     """One cell of Table 1: ``seeds`` runs of ``gca-3d`` at Z_D = ``z_offset``.
@@ -179,7 +181,7 @@ def tasks(name: str, quick: bool = False, seeds: int | None = None) -> list[Task
                 for m in ("GCA", "ICA") for r in rhos]
     if name == "sensitivity":
         zs = [25.0] if quick else [0.0, 25.0, 50.0]
-        variants: list[dict[str, Any]] = [dict(k=1.0), dict(k=4.0), dict(size=4), dict(size=8),
+        variants: list[dict[str, Any]] = [dict(k=1.0), dict(k=4.0), dict(size=6), dict(size=8),
                     dict(structure_radius=200.0), dict(structure_radius=450.0),
                     dict(boundary=(600.0, 300.0))]  # H_min, V_min read as the boundary
         if quick:

@@ -79,7 +79,7 @@ CASES = [
      "neighbour_search=all-pairs", "--quiet"],
     ["simulate", "gca-2d-head-on", "--set", "group1.size=100000", "--set",
      "group1.min_spacing=0", "--quiet"],
-    ["simulate", "gca-2d-head-on", "--runs", "100000", "--quiet"],
+    ["simulate", "gca-2d-head-on", "--runs", "1000000", "--quiet"],  # about 90 GiB
     ["simulate", "gca-2d-head-on", "--runs", "1e9", "--quiet"],
     ["simulate", "gca-2d-head-on", "--runs", "-3", "--quiet"],
     # silently odd results, now refused

@@ -87,3 +87,24 @@ def test_a_run_that_settles_is_not_shot():
     row = orbit_experiment.orbit_case(2, V, K, 0, 2)[0]
     assert row["orbit"] is None and row["outcome"] == "single circle"
     np.testing.assert_allclose(row["radii"], 2 * V * V / (K * math.pi), rtol=1e-3)
+
+
+def test_the_slow_motion_of_five_uavs_is_a_relative_periodic_orbit():
+    """The census's "several radii" end for n = 5 is not a relative equilibrium: shooting
+    from a long run of the same start converges to a relative periodic orbit on which the
+    pairwise distances keep changing; it closes under the flow, the simulator stays on it, and
+    it scales with V/k like the n = 3 orbit."""
+    seed = orbit_experiment.first_seed_ending(5, V, K, 2, "several radii")
+    assert seed is not None
+    row = orbit_experiment.orbit_case(5, V, K, seed, 2, "several radii")[0]
+    o = row["orbit"]
+    assert row["outcome"] == "several radii" and o is not None
+    x0 = np.array(o["x0"])
+    end = orbits.flow(x0, o["period"], 5, V, K, variational=False).y[:, -1]
+    back = orbits.act(x0, 5, o["phi"], np.array(o["shift"]), tuple(o["sigma"]))
+    diff = end - back
+    diff[2::3] = np.angle(np.exp(1j * diff[2::3]))
+    assert np.max(np.abs(diff)) < 1e-6
+    assert o["max_distance"] - o["min_distance"] > 100.0  # the shape changes along it
+    assert o["simulator_deviation_m"] < 1e-3
+    assert max(o["scaling_mismatch"].values()) < 1e-7

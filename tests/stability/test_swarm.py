@@ -142,7 +142,8 @@ def test_minima_are_all_pairs_values_alone_or_in_a_batch(backend):
                      backend=backend)
     # an independent all-pairs minimum over the recorded frames bounds the per-step one
     P = dense.states[0, :, :, :3]
-    frames_min = min(np.linalg.norm(P[f][:6, None] - P[f][None, 6:], axis=-1).min()
+    na = sc.groups[0].size
+    frames_min = min(np.linalg.norm(P[f][:na, None] - P[f][None, na:], axis=-1).min()
                      for f in range(len(P)))
     assert dense.min_separation_between[0] <= frames_min + 1e-12
     for other in (alone.min_separation_between[0], batch.min_separation_between[1]):

@@ -12,6 +12,7 @@ from swarmstab.derivations.errors import InputError
 from swarmstab.derivations.paper import SECTION_5
 from swarmstab.stability.scenario import PRESETS
 from swarmstab.validation import readings
+from swarmstab.validation.evidence import audit_erratum
 from swarmstab.validation.readings_factors import BY_NAME, FACTORS, configure, structure_radius
 
 
@@ -93,6 +94,10 @@ def test_reduced_audit_through_the_cli_and_its_resume(tmp_path, capsys):
     n_items = doc["nominal"]["items_count"]
     assert len(doc["verdicts"]) == n_items
     assert (tmp_path / "readings.json").is_file() and (tmp_path / "readings_effects.png").is_file()
+    erratum = audit_erratum(doc)
+    never = sum(v["verdict"].startswith("not reproducible") for v in doc["verdicts"])
+    assert erratum.verdict == ("error" if never else "ambiguous")
+    assert f"{never} items are reproduced under no reading" in erratum.consequence
     lines = (tmp_path / "readings-screen.jsonl").read_text().splitlines()
     # a rerun takes every configuration from the journals
     assert main(argv) == 0
