@@ -123,15 +123,16 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
         coh = nb if sc.cohesion_zone == "all" else [it for it in nb if it[2] >= dmin]
         az = sc.azimuth
         if coh and _norm(centroid(coh)) > COINCIDENT:
-            targets.append((W[0], *_angles(*centroid(coh), az)))
+            cx_, cy_, cz_ = centroid(coh)
+            targets.append((W[0], *_angles(cx_, cy_, cz_, az)))
         if nb:
             nearest = min(nb, key=lambda it: (it[2], it[0]))
             keys = np.full(len(nb), ctx.keys[gi], dtype=np.uint64)
             labels = np.array([it[0] for it in nb], dtype=np.uint64)
             scores = hashed_scores(keys, labels)
             rnd = min(zip(scores, nb, strict=True), key=lambda z: (z[0], z[1][0]))[1]
-            pn, tn = _angles(*nearest[1], az)
-            pr, tr = _angles(*rnd[1], az)
+            pn, tn = _angles(nearest[1][0], nearest[1][1], nearest[1][2], az)
+            pr, tr = _angles(rnd[1][0], rnd[1][1], rnd[1][2], az)
             s, c = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
             pf = pn if math.hypot(s, c) < 1e-12 else math.atan2(s, c)
             if sc.angle_mean == "arithmetic":

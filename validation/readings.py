@@ -199,7 +199,7 @@ def _refinement(top: list[str], by_key: dict[str, Row]) -> list[Row]:
     X = designs.full_factorial(len(top))
     rows = [by_key[config_key(_levels_of(s, [BY_NAME[n] for n in top]))] for s in X]
     out = []
-    cols = {(n,): X[:, i] for i, n in enumerate(top)}
+    cols: dict[tuple[str, ...], np.ndarray] = {(n,): X[:, i] for i, n in enumerate(top)}
     cols.update({(top[i], top[j]): c for (i, j), c in designs.interaction_columns(X).items()})
     for names, c in cols.items():
         entry: Row = {"term": " x ".join(names)}
@@ -268,7 +268,7 @@ def run_audit(budget: int | None = None, quick: bool = False, out: Path | None =
         raise InputError(f"--factors names a factor twice: {','.join(factors or [])}")
     design, resolution = screen_design(len(chosen), budget)
     screen = [_levels_of(s, chosen) for s in design]
-    configs = [{}] + [lv for lv in screen if lv]  # a design run may be the nominal one
+    configs: list[dict[str, int]] = [{}] + [lv for lv in screen if lv]  # nominal may be one
 
     def tasks(levels_list: list[dict[str, int]]) -> list[Task]:
         return [Task(config_key(lv), score_configuration, {"levels": lv, "quick": quick})
