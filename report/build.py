@@ -478,7 +478,7 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
     if settled:
         def why(r: dict) -> str:
             if r.get("shooting"):
-                return "shooting " + r["shooting"].split(":")[0]
+                return "shooting " + r["shooting"].split(": T = ")[0]  # without the tries
             if r.get("relative_equilibrium"):
                 near = " (within the 10 m collision radius)" if r.get(
                     "within_collision_radius") else ""
