@@ -582,9 +582,6 @@ def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
     heads = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_min between)",
              "claims", "showcase", "D_min within (m)")
 
-    def score(r: dict, key: str) -> str:
-        return _g(r[key], 3)
-
     out: list[Block] = [
         Heading(2, "9. What it takes to reproduce section 5"),
         Para(f"Each reading of an ambiguous or erroneous printed item, each parameter the paper "
@@ -623,7 +620,7 @@ def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
         tuple((name, ", ".join(r["changes"]) or "none",
                f"{r['agree_count']}/{r['items_count']} [{_g(r['agreement_ci'][0], 2)}, "
                f"{_g(r['agreement_ci'][1], 2)}]",
-               *(score(r, k) for k in keys[1:6]), score(r, "d_min_within"))
+               *(_g(r[k], 3) for k in keys[1:6]), _g(r["d_min_within"], 3))
               for name, r in (("today's readings", nominal), ("best found", best))),
         caption="Table 9.4. Today's readings against the configuration with the most items in "
         "agreement (fractions; all items with a 95 % Wilson interval)."))

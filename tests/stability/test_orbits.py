@@ -48,6 +48,16 @@ def test_floquet_multipliers_of_the_circle_are_exp_lambda_t():
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(M)), expected, atol=1e-8)
 
 
+def _assert_closes(o: dict, n: int) -> None:
+    """The orbit's start, flowed over its period, returns as g . sigma . x0."""
+    x0 = np.array(o["x0"])
+    end = orbits.flow(x0, o["period"], n, V, K, variational=False).y[:, -1]
+    back = orbits.act(x0, n, o["phi"], np.array(o["shift"]), tuple(o["sigma"]))
+    diff = end - back
+    diff[2::3] = np.angle(np.exp(1j * diff[2::3]))
+    assert np.max(np.abs(diff)) < 1e-6
+
+
 @pytest.fixture(scope="module")
 def census_orbit():
     row = orbit_experiment.orbit_case(3, V, K, 1, 2)[0]
@@ -58,12 +68,7 @@ def test_shooting_converges_from_the_census_start(census_orbit):
     o = census_orbit["orbit"]
     assert census_orbit["outcome"] == "limit cycle"
     assert o["shooting_residual"] < 1e-8 and o["newton_iterations"] <= 10
-    x0 = np.array(o["x0"])
-    end = orbits.flow(x0, o["period"], 3, V, K, variational=False).y[:, -1]
-    back = orbits.act(x0, 3, o["phi"], np.array(o["shift"]), tuple(o["sigma"]))
-    diff = end - back
-    diff[2::3] = np.angle(np.exp(1j * diff[2::3]))
-    assert np.max(np.abs(diff)) < 1e-6
+    _assert_closes(o, 3)
 
 
 def test_orbit_scales_with_v_over_k_and_the_simulator_stays_on_it(census_orbit):
@@ -99,12 +104,7 @@ def test_the_slow_motion_of_five_uavs_is_a_relative_periodic_orbit():
     row = orbit_experiment.orbit_case(5, V, K, seed, 2, "several radii")[0]
     o = row["orbit"]
     assert row["outcome"] == "several radii" and o is not None
-    x0 = np.array(o["x0"])
-    end = orbits.flow(x0, o["period"], 5, V, K, variational=False).y[:, -1]
-    back = orbits.act(x0, 5, o["phi"], np.array(o["shift"]), tuple(o["sigma"]))
-    diff = end - back
-    diff[2::3] = np.angle(np.exp(1j * diff[2::3]))
-    assert np.max(np.abs(diff)) < 1e-6
+    _assert_closes(o, 5)
     assert o["max_distance"] - o["min_distance"] > 100.0  # the shape changes along it
     assert o["simulator_deviation_m"] < 1e-3
     assert max(o["scaling_mismatch"].values()) < 1e-7
