@@ -78,7 +78,6 @@ class CompiledBackend:
         self.theta_ref = self.S[4].copy()
         self.engaged = np.zeros(self.M, dtype=np.bool_)
         self.group = np.ascontiguousarray(np.tile(lay.group, runs).astype(np.int64))
-        self.label = np.tile(np.arange(lay.n, dtype=np.uint64), runs)
         self.home = np.ascontiguousarray(np.tile(lay.home, (runs, 1)).T)
         self.dense = not uses_kdtree(lay.n, scenario.neighbour_search, scenario.dense_limit)
         self.prm, self.iprm = parameters(scenario, runs, lay.n, self.dense)
@@ -96,7 +95,7 @@ class CompiledBackend:
 
     def _call(self, noise: np.ndarray, keys: np.ndarray, contacts: np.ndarray,
               n_contacts: np.ndarray) -> int:
-        args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group, self.label,
+        args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group,
                 self.home, noise, keys, self.prm, self.iprm, self.w_nom, self.w_alien,
                 self.used, self.turn, self.tracker.min_separation,
                 self.tracker.min_between, contacts, n_contacts, self.cand_buf)
@@ -117,7 +116,7 @@ class CompiledBackend:
         saved = [a.copy() for a in (self.S, self.psi_ref, self.theta_ref, self.engaged,
                                     self.tracker.min_separation, self.tracker.min_between)]
         while True:
-            contacts = np.zeros((self.B, n, self.cap), dtype=np.int64)
+            contacts = np.empty((self.B, n, self.cap), dtype=np.int64)  # read below n_contacts
             n_contacts = np.zeros((self.B, n), dtype=np.int64)
             need = self._call(eps, keys, contacts, n_contacts)
             overflow = int(n_contacts.max(initial=0)) > self.cap
@@ -131,9 +130,9 @@ class CompiledBackend:
                              self.tracker.min_separation, self.tracker.min_between), saved,
                             strict=True):
                 a[...] = b
-        for k in range(n):
-            self.tracker.record_contacts(np.concatenate(
-                [contacts[b, k, :n_contacts[b, k]] for b in range(self.B)]))
+        kept = np.arange(self.cap)[None, :] < n_contacts[:, :, None]  # (B, steps, cap)
+        for k in range(n):  # run by run, each run's keys ascending: the batch's are sorted
+            self.tracker.record_contacts(contacts[:, k][kept[:, k]])
 
 
 __all__ = ["FIRST_CALL_SECONDS", "PARALLEL_MIN_UAVS", "CompiledBackend", "parameters"]

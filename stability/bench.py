@@ -13,8 +13,10 @@ Start-up cases: the wall time of a fresh process for the closed-form commands wi
 derivation store (against the same command deriving afresh), and of a short compiled
 simulation with a cold and with a warm numba cache (against the NumPy backend).
 
-Density: the swarm cases place N UAVs uniformly in a square sized for about 12 neighbours
-within the sensor range, so the neighbour search, not an all-to-all sensing, is measured.
+Density: the swarm cases place N UAVs uniformly in a thin slab (20 m) over a square sized
+for about 12 neighbours within the sensor range (9 at the start, as the two groups' squares
+overlap in part), the same for every N, so the neighbour search, not an all-to-all sensing,
+is measured. The batch case checks all 19 others of a run, about 3.7 of them within rho.
 
 :func:`flops_per_agent_step` writes down the floating-point operations of one agent-step of
 the faithful mode (the README compares it with the machine's peak).
@@ -42,6 +44,9 @@ from swarmstab.stability.simulate import initial_states, step_draws
 from swarmstab.stability.swarm import SwarmModel, layout_of
 
 NEIGHBOURS = 12.0
+#: Half thickness (m) of the slab the swarm cases fill: thin against rho, so that the square's
+#: density gives :data:`NEIGHBOURS` neighbours within rho whatever N.
+SLAB_HALF_THICKNESS = 10.0
 REPEATS = 3  # every timing is the best of REPEATS (the machine is shared: noise is one-sided)
 
 
@@ -91,24 +96,27 @@ def bench_scenario(n: int) -> Scenario:
 
 
 def batch_scenario(sampled: bool = False) -> Scenario:
-    """The batch case: groups of 10 spread over 400 m (every UAV senses every other)."""
+    """The batch case: two groups of 10 in balls of 400 m (all pairs are checked; about 3.7
+    of a UAV's 19 others are within rho at the start)."""
     base = bench_scenario(20)
     return replace(base, groups=tuple(replace(g, spread=400.0) for g in base.groups),
                    integrator="sampled" if sampled else "rk4")
 
 
-def flops_per_agent_step(neighbours: float) -> dict[str, float]:
+def flops_per_agent_step(candidates: float, within: float | None = None) -> dict[str, float]:
     """Floating-point operations of one agent-step of the faithful mode, counted on the
-    kernel's source (:mod:`swarmstab.stability.kernel`) with ``neighbours`` candidates.
+    kernel's source (:mod:`swarmstab.stability.kernel`) with ``candidates`` candidates of
+    which ``within`` (default: all) are within rho.
 
     Per rule evaluation: each candidate costs 3 subtractions, 3 multiplications, 2 additions,
-    a square root and a comparison (10), and on average 8 more for the sums it enters (own,
-    close, alignment, nearest); the rules cost about 10 two-argument arc tangents, 6 hypot and
-    1 sincos (counted as 20 flops each, the length of their polynomial kernels) plus about 100
-    arithmetic operations. Per step: 4 evaluations, the kinematics (2 sincos + 6) and the RK4
-    update (5 components x 8).
+    a square root and a comparison (10), and one within rho 8 more for the sums it enters
+    (own, close, alignment, nearest); the rules cost about 10 two-argument arc tangents and 6
+    planar norms (:mod:`swarmstab.stability.kernel_math`: about 30 and 4 flops) plus about 100
+    arithmetic operations. Per step: 4 evaluations, the kinematics (2 sincos, counted as 20
+    flops each, + 6) and the RK4 update (5 components x 8).
     """
-    per_eval = neighbours * 18.0 + 17 * 20.0 + 100.0
+    within = candidates if within is None else within
+    per_eval = candidates * 10.0 + within * 8.0 + 10 * 30.0 + 6 * 4.0 + 100.0
     per_step = 4 * per_eval + (2 * 20.0 + 6) + 5 * 8
     return {"per_evaluation": per_eval, "per_agent_step": per_step}
 
@@ -122,7 +130,7 @@ def _draws(sc: Scenario, runs: int, steps: int) -> tuple[np.ndarray, np.ndarray 
         rows = []
         for g in sc.groups:
             u = rng.uniform(-1, 1, (g.size, 3)) * g.spread
-            u[:, 2] *= 0.05
+            u[:, 2] = rng.uniform(-1, 1, g.size) * SLAB_HALF_THICKNESS
             rows.append(np.column_stack([u[:, 0] + g.x, u[:, 1] + g.y, u[:, 2],
                                          np.radians(g.heading_deg)
                                          + rng.uniform(-0.5, 0.5, g.size), np.zeros(g.size)]))

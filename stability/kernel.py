@@ -1,4 +1,4 @@
-"""The compiled (numba) kernel of the simulator: the same arithmetic as the NumPy reference.
+"""The compiled (numba) kernel of the simulator: the NumPy reference's arithmetic, to rounding.
 
 One call of :func:`advance_parallel` (or :func:`advance_serial`, the same code without threads)
 integrates a batch over the steps between two recorded frames, with the time loop inside:
@@ -7,12 +7,16 @@ per step it tracks the minima and contacts at the step start, builds the neighbo
 RK4 step with the rules evaluated at every stage (or held over the step in ``sampled`` mode).
 
 Arrays are component-first (SoA): the state is ``S[5, M]`` with rows x, y, z, psi, theta over
-the ``M = B * N`` UAVs of the batch. Every sum over neighbours runs over them in ascending
-index order, the order of the NumPy path's sorted pair lists, so that both backends add the
-same numbers in the same order; the rule arithmetic follows :mod:`swarmstab.stability.rules`,
-:mod:`swarmstab.stability.avoidance` and :meth:`swarmstab.stability.swarm.SwarmModel.commands`
-operation by operation, and the kinematics are the generated
-:func:`swarmstab.stability.kernel_kinematics.agent_rates`.
+the ``M = B * N`` UAVs of the batch; what the neighbour loop reads of a candidate is one
+contiguous row ``nbr[j]`` (:data:`RECORD`), one cache line. Every sum over neighbours runs over
+them in ascending index order, the order of the NumPy path's sorted pair lists, so that both
+backends add the same numbers in the same order; the rule arithmetic follows
+:mod:`swarmstab.stability.rules`, :mod:`swarmstab.stability.avoidance` and
+:meth:`swarmstab.stability.swarm.SwarmModel.commands` operation by operation, and the
+kinematics are the generated :func:`swarmstab.stability.kernel_kinematics.agent_rates`. The
+arc tangents and planar norms are the kernel's own inlined ones
+(:mod:`swarmstab.stability.kernel_math`, within 1 ulp of libm's): the backends agree to
+rounding, not bit for bit.
 
 Scalar parameters travel in two arrays, ``prm`` (floats, :data:`PRM`) and ``iprm`` (integers,
 :data:`IPRM`), so that one compiled signature serves every scenario.
@@ -27,6 +31,7 @@ import numpy as np
 from numba import njit, prange
 
 from swarmstab.stability.kernel_kinematics import agent_rates
+from swarmstab.stability.kernel_math import atan, atan2, hypot
 
 #: Names of the float parameters, in the order of ``prm``.
 PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h", "boundary_v",
@@ -40,6 +45,11 @@ AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
 SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
 
 COINCIDENT = 1e-9
+#: The record of a UAV as its neighbours sense it, one row of ``nbr`` per UAV: the perceived
+#: position, cos psi, sin psi, theta, psi, the group. The neighbour loop of
+#: :func:`uav_command` reads one contiguous row (a cache line) per candidate.
+RECORD = ("x_seen", "y_seen", "z_seen", "cos_psi", "sin_psi", "theta", "psi", "group")
+RECORD_SIZE = len(RECORD)
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -90,9 +100,9 @@ def _score(key: np.uint64, label: np.uint64) -> float:
 def _azimuth(dx: float, dy: float, arctan: bool) -> float:
     """:func:`swarmstab.stability.angles.azimuth`: atan2, or the printed arctan of the ratio."""
     if not arctan:
-        return math.atan2(dy, dx)
+        return atan2(dy, dx)
     if dx != 0.0:
-        return math.atan(dy / dx)
+        return atan(dy / dx)
     return 0.5 * PI if dy > 0 else (-0.5 * PI if dy < 0 else 0.0)
 
 
@@ -106,7 +116,7 @@ def _toward(ox: float, oy: float, oz: float, active: bool,
     if not on:
         return 0.0, 0.0, False
     psi = _azimuth(ox, oy, arctan)
-    theta = math.atan2(oz, math.hypot(ox, oy)) if vertical else 0.0
+    theta = atan2(oz, hypot(ox, oy)) if vertical else 0.0
     return psi, theta, True
 
 
@@ -133,16 +143,18 @@ def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
-                label: np.ndarray, key: np.uint64, home: np.ndarray, psi_ref: np.ndarray,
-                theta_ref: np.ndarray, trig: np.ndarray,
+def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, key: np.uint64,
+                home: np.ndarray, psi_ref: np.ndarray, theta_ref: np.ndarray,
                 cand: np.ndarray, n_cand: int, cand_lo: int,
                 prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
                 used: np.ndarray, turn: np.ndarray) -> tuple[float, float, bool]:
     """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
 
-    Candidates are ``cand[cand_lo : cand_lo + n_cand]`` (ascending), or, when ``n_cand < 0``,
-    every UAV ``cand_lo .. cand_lo - n_cand - 1`` of the run (dense search).
+    ``nbr[j]`` is UAV ``j``'s record as the others sense it (:data:`RECORD`); ``base`` is the
+    index of the run's first UAV, so that ``j - base`` is ``j``'s label within its run (the
+    random draw's label). Candidates are ``cand[cand_lo : cand_lo + n_cand]`` (ascending), or,
+    when ``n_cand < 0``, every UAV ``cand_lo .. cand_lo - n_cand - 1`` of the run (dense
+    search).
     """
     rho, rho_col, rho_exp = prm[2], prm[3], prm[4]
     theta_max = prm[10]
@@ -151,13 +163,14 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     arctan, arithmetic, printed22 = iprm[10] == 1, iprm[11] == 1, iprm[12] == 1
     disp = iprm[13]
     px, py, pz, psi, theta = S[0, i], S[1, i], S[2, i], S[3, i], S[4, i]
-    gi = group[i]
+    gi = nbr[i, 7]
     dense = n_cand < 0
     count = -n_cand if dense else n_cand
     # one pass over the candidates within rho: own-group and alien sums, the close sums for
     # both dispersion distances ICA can choose (31), nearest and random neighbour, alignment
     dmin_a = prm[6] if mode == 2 else prm[5]
     dmin_b = prm[7] if mode == 2 else prm[5]
+    split = dmin_b != dmin_a  # else the second close sums are the first's
     ox = oy = oz = 0.0
     own_n = 0.0
     ax = ay = az = 0.0
@@ -178,13 +191,13 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
         j = cand_lo + c if dense else cand[cand_lo + c]
         if j == i:
             continue
-        dx = seen[0, j] - px
-        dy = seen[1, j] - py
-        dz = seen[2, j] - pz
+        dx = nbr[j, 0] - px
+        dy = nbr[j, 1] - py
+        dz = nbr[j, 2] - pz
         d = math.sqrt(dx * dx + dy * dy + dz * dz)
         if d > rho:
             continue
-        if group[j] != gi:
+        if nbr[j, 7] != gi:
             ax += dx
             ay += dy
             az += dz
@@ -205,7 +218,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
                 way += w * dy
                 waz += w * dz
                 wa_n += w
-        if d < dmin_b:
+        if split and d < dmin_b:
             qbx += dx
             qby += dy
             qbz += dz
@@ -220,15 +233,15 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             best_d = d
             best_j = j
             nx, ny, nz = dx, dy, dz
-        sc = _score(key, label[j])
+        sc = _score(key, np.uint64(j - base))
         if sc < best_s:
             best_s = sc
             rand_j = j
             rx_, ry_, rz_ = dx, dy, dz
-        sin_s += trig[1, j]
-        cos_s += trig[0, j]
-        th_s += S[4, j]
-        ps_s += S[3, j]
+        sin_s += nbr[j, 4]
+        cos_s += nbr[j, 3]
+        th_s += nbr[j, 5]
+        ps_s += nbr[j, 6]
     if al_n > 0:
         ax, ay, az = ax / al_n, ay / al_n, az / al_n
     mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
@@ -252,12 +265,12 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
     theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
     boost = False
     if mode == 1 and scheme == 1:
-        out = math.hypot(mx, my) > prm[8] or abs(mz) > prm[9]
+        out = hypot(mx, my) > prm[8] or abs(mz) > prm[9]
         boost = alien and own_n > 0 and out
         if boost:
             w_av = 0.0
     near = mode == 2 and alien and adist <= rho_exp  # ICA: d1 inside rho_exp, else d2
-    if near or mode != 2:
+    if near or mode != 2 or not split:
         qx, qy, qz, close_n = qax, qay, qaz, close_a
         wx, wy, wz, w_n = wax, way, waz, wa_n
         dmin_now = dmin_a
@@ -291,8 +304,8 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
             dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
     if used[1] and best_d > COINCIDENT and best_d < np.inf:  # following (14)-(19)
         same = best_j == rand_j
-        hn = math.hypot(nx, ny)
-        hr = hn if same else math.hypot(rx_, ry_)
+        hn = hypot(nx, ny)
+        hr = hn if same else hypot(rx_, ry_)
         sx = nx / hn if hn > 0 else 1.0
         sy = ny / hn if hn > 0 else 0.0
         sx += rx_ / hr if hr > 0 else 1.0
@@ -304,12 +317,12 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
                 p_t = 0.5 * (pn + pr)
             else:
                 ssum, csum = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
-                p_t = pn if math.hypot(ssum, csum) < 1e-12 else math.atan2(ssum, csum)
+                p_t = pn if hypot(ssum, csum) < 1e-12 else atan2(ssum, csum)
         else:
-            p_t = math.atan2(ny, nx) if math.hypot(sy, sx) < 1e-12 else math.atan2(sy, sx)
+            p_t = atan2(ny, nx) if hypot(sy, sx) < 1e-12 else atan2(sy, sx)
         if vertical:
-            en = math.atan2(nz, hn)
-            t_t = 0.5 * (en + (en if same else math.atan2(rz_, hr)))
+            en = atan2(nz, hn)
+            t_t = 0.5 * (en + (en if same else atan2(rz_, hr)))
         else:
             t_t = 0.0
         dpsi += W1 * _wrap(p_t - psi)
@@ -348,7 +361,7 @@ def uav_command(i: int, S: np.ndarray, seen: np.ndarray, group: np.ndarray,
         if arithmetic:
             p_t = ps_s / own_n
         else:
-            p_t = psi if math.hypot(sin_s, cos_s) < 1e-12 else math.atan2(sin_s, cos_s)
+            p_t = psi if hypot(sin_s, cos_s) < 1e-12 else atan2(sin_s, cos_s)
         t_t = th_s / own_n
         on = W4
         dpsi += on * _wrap(p_t - psi)
@@ -519,43 +532,45 @@ def _track_dense(S: np.ndarray, group: np.ndarray, b: int, N: int, M: int,
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise, seen,
+def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise,
              reach) -> None:
-    """Step start of UAVs ``lo_i .. hi_i - 1``: avoidance memory, perceived positions, the
-    perceived-offset bound ``reach`` of the cell list."""
+    """Step start of UAVs ``lo_i .. hi_i - 1``: avoidance memory and the perceived-offset bound
+    ``reach`` of the cell list."""
     for i in range(lo_i, hi_i):
         if not engaged[i]:
             psi_ref[i] = S[3, i]
             theta_ref[i] = S[4, i]
-        for c in range(3):
-            seen[c, i] = S[c, i] + noise[k, c, i]
         n0, n1, n2 = noise[k, 0, i], noise[k, 1, i], noise[k, 2, i]
         reach[i] = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, seen, noise,
-                  trig, evaluate: bool) -> None:
+def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, noise,
+                  trig, nbr, group, evaluate: bool) -> None:
     """The stage state ``Y`` of RK4 stage ``stage``, the sines and cosines of its angles
-    (``trig``: cos psi, sin psi, cos theta, sin theta; shared by the kinematics and the
-    alignment rule's sums (24)) and, when the rules are evaluated, the perceived positions, of
-    ``lo_i .. hi_i - 1``."""
+    (``trig``: cos psi, sin psi, cos theta, sin theta) and, when the rules are evaluated, the
+    records ``nbr`` (:data:`RECORD`) that the others sense, of ``lo_i .. hi_i - 1``."""
     h = dt if stage == 3 else 0.5 * dt
     for i in range(lo_i, hi_i):
         for c in range(5):
             Y[c, i] = S[c, i] if stage == 0 else S[c, i] + h * K[stage - 1, c, i]
-        if evaluate and stage > 0:  # perceived positions move with the stage state
-            for c in range(3):
-                seen[c, i] = Y[c, i] + noise[k, c, i]
         trig[0, i] = math.cos(Y[3, i])
         trig[1, i] = math.sin(Y[3, i])
         trig[2, i] = math.cos(Y[4, i])
         trig[3, i] = math.sin(Y[4, i])
+        if evaluate:  # perceived positions move with the stage state
+            for c in range(3):
+                nbr[i, c] = Y[c, i] + noise[k, c, i]
+            nbr[i, 3] = trig[0, i]
+            nbr[i, 4] = trig[1, i]
+            nbr[i, 5] = Y[4, i]
+            nbr[i, 6] = Y[3, i]
+            nbr[i, 7] = group[i]
 
 
 @njit(cache=True, error_model="numpy")
 def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
-                 evaluate: bool, Y, seen, group, label, home, keys, psi_ref, theta_ref,
+                 evaluate: bool, Y, nbr, home, keys, psi_ref, theta_ref,
                  trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
                  w_alien, used, turn, eta, alien_now, K) -> None:
     """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
@@ -565,8 +580,8 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
             base = (i // N) * N
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
-            eh, ev, al = uav_command(i, Y, seen, group, label, keys[k, i], home, psi_ref,
-                                     theta_ref, trig, cand_buf, n_c, lo_c, prm,
+            eh, ev, al = uav_command(i, Y, nbr, base, keys[k, i], home, psi_ref,
+                                     theta_ref, cand_buf, n_c, lo_c, prm,
                                      iprm, w_nom, w_alien, used, turn)
             eta[0, i] = eh
             eta[1, i] = ev
@@ -612,7 +627,7 @@ _rates_chunk = _stage_rates
 _update_chunk = _jit(_copy(_update.py_func, "_update_chunk"))
 
 
-def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, prm, iprm,
+def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm,
              w_nom, w_alien, used, turn, min_sep, min_between, contacts,
              n_contacts, cand_buf):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
@@ -632,7 +647,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
     cand_start = np.zeros(M, dtype=np.int64)
     cand_count = np.zeros(M, dtype=np.int64)
     reach = np.zeros(M)
-    seen = np.empty((3, M))
+    nbr = np.empty((M, RECORD_SIZE))
     Y = np.empty((5, M))
     K = np.empty((4, 5, M))
     eta = np.empty((2, M))
@@ -642,15 +657,15 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
         for b in prange(B):
             lo_i, hi_i = b * N, (b + 1) * N
             for k in range(n_steps):
-                _prepare(lo_i, hi_i, k, S, psi_ref, theta_ref, engaged, noise, seen, reach)
+                _prepare(lo_i, hi_i, k, S, psi_ref, theta_ref, engaged, noise, reach)
                 _track_dense(S, group, b, N, M, cand_start, cand_count, cand_buf, prm[15],
                              min_sep, min_between, contacts, n_contacts, k)
                 for stage in range(4):
                     evaluate = stage == 0 or not sampled
-                    _stage_inputs(stage, lo_i, hi_i, k, dt, S, K, Y, seen, noise, trig,
+                    _stage_inputs(stage, lo_i, hi_i, k, dt, S, K, Y, noise, trig, nbr, group,
                                   evaluate)
-                    _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, seen, group,
-                                 label, home, keys, psi_ref, theta_ref, trig, cand_start,
+                    _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, nbr,
+                                 home, keys, psi_ref, theta_ref, trig, cand_start,
                                  cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
                                  eta, alien_now, K)
                 _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
@@ -660,7 +675,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
     for k in range(n_steps):
         for q in prange(chunks):
             _prepare_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), k, S, psi_ref, theta_ref, engaged,
-                     noise, seen, reach)
+                     noise, reach)
         if k % reuse == 0:
             offset = 0
             for b in range(B):
@@ -703,11 +718,11 @@ def _advance(S, psi_ref, theta_ref, engaged, group, label, home, noise, keys, pr
         for stage in range(4):
             evaluate = stage == 0 or not sampled
             for q in prange(chunks):
-                _inputs_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, dt, S, K, Y, seen,
-                              noise, trig, evaluate)
+                _inputs_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, dt, S, K, Y,
+                              noise, trig, nbr, group, evaluate)
             for q in prange(chunks):
                 _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
-                             evaluate, Y, seen, group, label, home, keys, psi_ref, theta_ref,
+                             evaluate, Y, nbr, home, keys, psi_ref, theta_ref,
                              trig, cand_start, cand_count, cand_buf, prm, iprm,
                              w_nom, w_alien, used, turn, eta, alien_now, K)
         for q in prange(chunks):

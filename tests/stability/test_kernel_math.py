@@ -1,0 +1,91 @@
+"""The kernel's own arc tangents and planar norm against libm (``math``) and exact values."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+from swarmstab.stability import backends, kernel_math
+
+pytestmark = pytest.mark.skipif(not backends.numba_available(), reason="numba does not import")
+
+
+@njit(cache=False)
+def _atan2_all(y, x, out):
+    for i in range(y.size):
+        out[i] = kernel_math.atan2(y[i], x[i])
+
+
+@njit(cache=False)
+def _atan_all(x, out):
+    for i in range(x.size):
+        out[i] = kernel_math.atan(x[i])
+
+
+def _ulps(got: np.ndarray, want: np.ndarray) -> np.ndarray:
+    return np.abs(got - want) / np.spacing(np.abs(want))
+
+
+def _wide(rng, n: int) -> np.ndarray:
+    """Signed values over 18 decades, both signs, and every interval of the reduction."""
+    return rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-9, 9, n)
+
+
+def test_atan2_within_one_ulp_of_libm(rng):
+    y, x = _wide(rng, 200_000), _wide(rng, 200_000)
+    out = np.empty_like(y)
+    _atan2_all(y, x, out)
+    want = np.array([math.atan2(a, b) for a, b in zip(y, x, strict=True)])
+    assert _ulps(out, want).max() <= 1.0
+    assert np.all(np.sign(out) == np.sign(want))
+
+
+def test_atan2_at_the_interval_boundaries_and_exact_angles():
+    # the reduction's breakpoints 7/16, 11/16, 19/16, 39/16 and their neighbours
+    r = np.array([7 / 16, 11 / 16, 19 / 16, 39 / 16])
+    r = np.concatenate([r, np.nextafter(r, 0), np.nextafter(r, 4)])
+    y = np.concatenate([r, -r, r, -r])
+    x = np.concatenate([np.ones(12), np.ones(12), -np.ones(12), -np.ones(12)])
+    out = np.empty_like(y)
+    _atan2_all(y, x, out)
+    want = np.array([math.atan2(a, b) for a, b in zip(y, x, strict=True)])
+    assert _ulps(out, want).max() <= 1.0
+    exact = [(1.0, 1.0, math.pi / 4), (1.0, 0.0, math.pi / 2), (0.0, -1.0, math.pi),
+             (-0.0, -1.0, -math.pi), (-1.0, 0.0, -math.pi / 2), (1.0, -1.0, 3 * math.pi / 4)]
+    ys, xs = np.array([e[0] for e in exact]), np.array([e[1] for e in exact])
+    out = np.empty(len(exact))
+    _atan2_all(ys, xs, out)
+    assert out.tolist() == [e[2] for e in exact]
+
+
+def test_atan2_signed_zeros_infinities_and_nan_as_libm():
+    vals = [0.0, -0.0, 1.0, -1.0, math.inf, -math.inf, math.nan]
+    y = np.array([a for a in vals for _ in vals])
+    x = np.array([b for _ in vals for b in vals])
+    out = np.empty_like(y)
+    _atan2_all(y, x, out)
+    for a, b, got in zip(y, x, out, strict=True):
+        want = math.atan2(a, b)
+        if math.isnan(want):
+            assert math.isnan(got), (a, b)
+        else:
+            assert got == want and math.copysign(1, got) == math.copysign(1, want), (a, b)
+
+
+def test_atan_within_one_ulp_of_libm(rng):
+    x = np.concatenate([_wide(rng, 100_000), [0.0, -0.0, math.inf, -math.inf]])
+    out = np.empty_like(x)
+    _atan_all(x, out)
+    want = np.array([math.atan(v) for v in x])
+    assert _ulps(out, want).max() <= 1.0
+    assert math.copysign(1, out[-3]) == -1.0  # atan(-0) = -0
+
+
+def test_hypot_is_the_rounded_planar_norm(rng):
+    x, y = rng.normal(0, 500, 1000), rng.normal(0, 500, 1000)
+    got = np.array([kernel_math.hypot(a, b) for a, b in zip(x, y, strict=True)])
+    assert _ulps(got, np.hypot(x, y)).max() <= 1.0
+    assert kernel_math.hypot(3.0, 4.0) == 5.0
