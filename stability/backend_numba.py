@@ -5,6 +5,13 @@ The kernel runs the time loop between two recorded frames in one call. It writes
 of each step into a buffer sized for a few per UAV; a step with more (or a cell list larger than
 its buffer) makes the backend enlarge the buffer and repeat the interval from the saved state,
 so no contact is ever dropped.
+
+A swarm on the cell list is kept in cell order: before each call the UAVs of every run are
+sorted by the cell they are in (:meth:`CompiledBackend._reorder`), so that the neighbours a UAV
+reads, and the next UAV's, are near in memory (at N = 1e5 the records do not fit the cache).
+The kernel keeps the reference's order where it matters (its sums run in ascending batch index,
+the random draw's labels and the contact keys are batch indices), so the order changes no
+number; :attr:`CompiledBackend.X` is in batch order.
 """
 
 from __future__ import annotations
@@ -87,15 +94,35 @@ class CompiledBackend:
         self.cap = max(8, 4 * lay.n)
         self.cand_buf = np.empty(1 if self.dense else 64 * self.M, dtype=np.int64)
         self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
+        self.orig = np.arange(self.M, dtype=np.int64)  # batch index of the UAV at each position
 
     @property
     def X(self) -> np.ndarray:
-        """The state as ``(M, 5)`` rows (x, y, z, psi, theta)."""
-        return self.S.T
+        """The state as ``(M, 5)`` rows (x, y, z, psi, theta), in batch order (a copy)."""
+        X = np.empty((self.M, 5))
+        X[self.orig] = self.S.T
+        return X
+
+    def _reorder(self) -> None:
+        """Cell list only: sort the UAVs of every run by their cell (side ``rho`` plus the
+        skin; row-major over x, y, z), carrying every per-UAV array and ``orig`` along."""
+        if self.dense:
+            return
+        side = self.prm[kernel.PRM.index("rho")] + self.prm[kernel.PRM.index("skin")]
+        P = self.S[:3].reshape(3, self.B, self.N)
+        cell = np.floor((P - P.min(axis=2, keepdims=True)) / side).astype(np.int64)
+        width = cell.max(axis=(1, 2)) + 1
+        key = (cell[0] * width[1] + cell[1]) * width[2] + cell[2]
+        perm = (np.argsort(key, axis=1, kind="stable")
+                + self.N * np.arange(self.B)[:, None]).ravel()
+        self.S = np.ascontiguousarray(self.S[:, perm])
+        self.home = np.ascontiguousarray(self.home[:, perm])
+        for name in ("psi_ref", "theta_ref", "engaged", "group", "orig"):
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[perm]))
 
     def _call(self, noise: np.ndarray, keys: np.ndarray, contacts: np.ndarray,
               n_contacts: np.ndarray) -> int:
-        args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group,
+        args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group, self.orig,
                 self.home, noise, keys, self.prm, self.iprm, self.w_nom, self.w_alien,
                 self.used, self.turn, self.tracker.min_separation,
                 self.tracker.min_between, contacts, n_contacts, self.cand_buf)
@@ -110,9 +137,10 @@ class CompiledBackend:
     def advance(self, step0: int, noise: np.ndarray | None, keys: np.ndarray) -> None:
         """Advance ``len(keys)`` steps (see :meth:`NumpyBackend.advance`)."""
         n = len(keys)
+        self._reorder()
         eps = np.zeros((n, 3, self.M)) if noise is None else \
-            np.ascontiguousarray(np.transpose(noise, (0, 2, 1)))
-        keys = np.ascontiguousarray(keys, dtype=np.uint64)
+            np.ascontiguousarray(np.transpose(noise, (0, 2, 1))[:, :, self.orig])
+        keys = np.ascontiguousarray(np.asarray(keys, dtype=np.uint64)[:, self.orig])
         saved = [a.copy() for a in (self.S, self.psi_ref, self.theta_ref, self.engaged,
                                     self.tracker.min_separation, self.tracker.min_between)]
         while True:
@@ -131,8 +159,8 @@ class CompiledBackend:
                             strict=True):
                 a[...] = b
         kept = np.arange(self.cap)[None, :] < n_contacts[:, :, None]  # (B, steps, cap)
-        for k in range(n):  # run by run, each run's keys ascending: the batch's are sorted
-            self.tracker.record_contacts(contacts[:, k][kept[:, k]])
+        for k in range(n):  # sorted: the kernel writes them in position order
+            self.tracker.record_contacts(np.sort(contacts[:, k][kept[:, k]]))
 
 
 __all__ = ["FIRST_CALL_SECONDS", "PARALLEL_MIN_UAVS", "CompiledBackend", "parameters"]

@@ -8,9 +8,11 @@ RK4 step with the rules evaluated at every stage (or held over the step in ``sam
 
 Arrays are component-first (SoA): the state is ``S[5, M]`` with rows x, y, z, psi, theta over
 the ``M = B * N`` UAVs of the batch; what the neighbour loop reads of a candidate is one
-contiguous row ``nbr[j]`` (:data:`RECORD`), one cache line. Every sum over neighbours runs over
-them in ascending index order, the order of the NumPy path's sorted pair lists, so that both
-backends add the same numbers in the same order; the rule arithmetic follows
+contiguous row ``nbr[j]`` (:data:`RECORD`), one cache line. The UAVs may sit in any order
+within their run (the backend keeps a large swarm in cell order, so that neighbours are near
+in memory): ``orig[p]`` is the batch index of the UAV at position ``p``. Every sum over
+neighbours runs over them in ascending ``orig``, the order of the NumPy path's sorted pair
+lists, so that both backends add the same numbers in the same order; the rule arithmetic follows
 :mod:`swarmstab.stability.rules`, :mod:`swarmstab.stability.avoidance` and
 :meth:`swarmstab.stability.swarm.SwarmModel.commands` operation by operation, and the
 kinematics are the generated :func:`swarmstab.stability.kernel_kinematics.agent_rates`. The
@@ -143,18 +145,21 @@ def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, key: np.uint64,
+def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndarray,
+                key: np.uint64,
                 home: np.ndarray, psi_ref: np.ndarray, theta_ref: np.ndarray,
                 cand: np.ndarray, n_cand: int, cand_lo: int,
                 prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
                 used: np.ndarray, turn: np.ndarray) -> tuple[float, float, bool]:
     """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
 
-    ``nbr[j]`` is UAV ``j``'s record as the others sense it (:data:`RECORD`); ``base`` is the
-    index of the run's first UAV, so that ``j - base`` is ``j``'s label within its run (the
-    random draw's label). Candidates are ``cand[cand_lo : cand_lo + n_cand]`` (ascending), or,
-    when ``n_cand < 0``, every UAV ``cand_lo .. cand_lo - n_cand - 1`` of the run (dense
-    search).
+    ``nbr[j]`` is the record of the UAV at position ``j`` as the others sense it
+    (:data:`RECORD`); ``orig[j]`` is that UAV's index in the batch and ``base`` the index of the
+    run's first UAV, so that ``orig[j] - base`` is its label within the run (the random draw's
+    label). Candidates are the positions ``cand[cand_lo : cand_lo + n_cand]``, in ascending
+    ``orig`` (the order of the NumPy path's sums), or, when ``n_cand < 0``, every position
+    ``cand_lo .. cand_lo - n_cand - 1`` of the run (dense search, where ``orig`` is the
+    identity).
     """
     rho, rho_col, rho_exp = prm[2], prm[3], prm[4]
     theta_max = prm[10]
@@ -233,7 +238,7 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, key: np.uint6
             best_d = d
             best_j = j
             nx, ny, nz = dx, dy, dz
-        sc = _score(key, np.uint64(j - base))
+        sc = _score(key, np.uint64(orig[j] - base))
         if sc < best_s:
             best_s = sc
             rand_j = j
@@ -405,12 +410,12 @@ def _grid_scan(S: np.ndarray, base: int, N: int, side: float, lox: float, loy: f
 @njit(cache=True, inline="always", error_model="numpy")
 def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.ndarray,
                 cand_count: np.ndarray, cand_buf: np.ndarray, offset: int,
-                reach: np.ndarray) -> int:
+                reach: np.ndarray, orig: np.ndarray) -> int:
     """Candidates of every UAV of the run at ``base``: the UAVs ``j`` with
     ``|P_j - P_i| <= cutoff + reach[j]`` (``reach``: the perceived-offset bound of ``j``),
-    found in the 27 cells around ``i`` of a grid of side ``cutoff + max(reach)``, sorted
-    ascending, written from ``cand_buf[offset]`` on. Returns the end offset, or ``-needed``
-    when ``cand_buf`` is too small."""
+    found in the 27 cells around ``i`` of a grid of side ``cutoff + max(reach)``, sorted by
+    ascending ``orig`` (the UAVs' indices in the batch), written from ``cand_buf[offset]``
+    on. Returns the end offset, or ``-needed`` when ``cand_buf`` is too small."""
     side = cutoff + np.max(reach[base:base + N])
     lox = np.min(S[0, base:base + N])
     loy = np.min(S[1, base:base + N])
@@ -444,7 +449,7 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
         total += cand_count[base + u]
     if total > cand_buf.shape[0]:
         return -total
-    for u in prange(N):  # pass 2: write, then sort ascending (insertion sort)
+    for u in prange(N):  # pass 2: write, then sort by ascending orig (insertion sort)
         lo_u = cand_start[base + u]
         n_u = cand_count[base + u]
         seg = cand_buf[lo_u:lo_u + n_u]
@@ -453,7 +458,7 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
         for x in range(1, n_u):
             v = seg[x]
             y = x - 1
-            while y >= 0 and seg[y] > v:
+            while y >= 0 and orig[seg[y]] > orig[v]:
                 seg[y + 1] = seg[y]
                 y -= 1
             seg[y + 1] = v
@@ -461,14 +466,15 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _track_range(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, dense: bool,
+def _track_range(S: np.ndarray, group: np.ndarray, orig: np.ndarray, base: int, N: int,
+                 M: int, dense: bool,
                  cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray,
                  u0: int, u1: int, radius: float, out: np.ndarray, offset: int,
                  write: bool) -> tuple[float, float, int]:
     """Smallest distance, smallest between-group distance and the number of contacts over the
-    pairs ``i < j`` with ``i`` among UAVs ``u0 .. u1 - 1`` of the run at ``base`` (true
-    positions); with ``write`` the contact keys ``i * M + j`` go to ``out[offset:]``, in
-    ascending order."""
+    pairs ``orig[i] < orig[j]`` with ``i`` among positions ``u0 .. u1 - 1`` of the run at
+    ``base`` (true positions); with ``write`` the contact keys ``orig[i] * M + orig[j]`` go to
+    ``out[offset:]`` (ascending when ``orig`` is the identity; the caller sorts them)."""
     sep = np.inf
     between = np.inf
     nc = 0
@@ -477,7 +483,7 @@ def _track_range(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, de
         count = N if dense else cand_count[i]
         for c in range(count):
             j = base + c if dense else cand_buf[cand_start[i] + c]
-            if j <= i:
+            if orig[j] <= orig[i]:
                 continue
             dx = S[0, j] - S[0, i]
             dy = S[1, j] - S[1, i]
@@ -489,7 +495,7 @@ def _track_range(S: np.ndarray, group: np.ndarray, base: int, N: int, M: int, de
                 between = d
             if d < radius:
                 if write and offset + nc < out.shape[0]:
-                    out[offset + nc] = i * M + j
+                    out[offset + nc] = orig[i] * M + orig[j]
                 nc += 1
     return sep, between, nc
 
@@ -517,12 +523,12 @@ def _all_pairs_range(S: np.ndarray, group: np.ndarray, base: int, N: int, u0: in
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _track_dense(S: np.ndarray, group: np.ndarray, b: int, N: int, M: int,
+def _track_dense(S: np.ndarray, group: np.ndarray, orig: np.ndarray, b: int, N: int, M: int,
                  cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray,
                  radius: float, min_sep: np.ndarray, min_between: np.ndarray,
                  contacts: np.ndarray, n_contacts: np.ndarray, k: int) -> None:
     """Minima and contacts of run ``b`` at the step start, over all its pairs."""
-    sep, between, nc = _track_range(S, group, b * N, N, M, True, cand_start, cand_count,
+    sep, between, nc = _track_range(S, group, orig, b * N, N, M, True, cand_start, cand_count,
                                     cand_buf, 0, N, radius, contacts[b, k], 0, True)
     n_contacts[b, k] = nc
     if sep < min_sep[b]:
@@ -570,7 +576,7 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
 
 @njit(cache=True, error_model="numpy")
 def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
-                 evaluate: bool, Y, nbr, home, keys, psi_ref, theta_ref,
+                 evaluate: bool, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                  trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
                  w_alien, used, turn, eta, alien_now, K) -> None:
     """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
@@ -580,7 +586,7 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
             base = (i // N) * N
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
-            eh, ev, al = uav_command(i, Y, nbr, base, keys[k, i], home, psi_ref,
+            eh, ev, al = uav_command(i, Y, nbr, base, orig, keys[k, i], home, psi_ref,
                                      theta_ref, cand_buf, n_c, lo_c, prm,
                                      iprm, w_nom, w_alien, used, turn)
             eta[0, i] = eh
@@ -627,14 +633,16 @@ _rates_chunk = _stage_rates
 _update_chunk = _jit(_copy(_update.py_func, "_update_chunk"))
 
 
-def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm,
+def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
              w_nom, w_alien, used, turn, min_sep, min_between, contacts,
              n_contacts, cand_buf):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
     needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats).
 
-    Dense search: the runs are independent, so each thread takes whole runs through every
-    step of the interval (no barrier per stage). Cell list: per step the grid is built, then
+    Every per-UAV array is in position order; ``orig`` maps positions to batch indices (the
+    contact keys and the random draw's labels are batch indices). Dense search: the runs are
+    independent, so each thread takes whole runs through every step of the interval (no
+    barrier per stage). Cell list: per step the grid is built, then
     every stage runs over chunks of :data:`CHUNK` UAVs in parallel.
     """
     B, N = iprm[8], iprm[6]
@@ -658,13 +666,13 @@ def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm
             lo_i, hi_i = b * N, (b + 1) * N
             for k in range(n_steps):
                 _prepare(lo_i, hi_i, k, S, psi_ref, theta_ref, engaged, noise, reach)
-                _track_dense(S, group, b, N, M, cand_start, cand_count, cand_buf, prm[15],
+                _track_dense(S, group, orig, b, N, M, cand_start, cand_count, cand_buf, prm[15],
                              min_sep, min_between, contacts, n_contacts, k)
                 for stage in range(4):
                     evaluate = stage == 0 or not sampled
                     _stage_inputs(stage, lo_i, hi_i, k, dt, S, K, Y, noise, trig, nbr, group,
                                   evaluate)
-                    _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, nbr,
+                    _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, nbr, orig,
                                  home, keys, psi_ref, theta_ref, trig, cand_start,
                                  cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
                                  eta, alien_now, K)
@@ -680,7 +688,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm
             offset = 0
             for b in range(B):
                 offset = _build_grid(S, b * N, N, cutoff, cand_start, cand_count, cand_buf,
-                                     offset, reach)
+                                     offset, reach, orig)
                 if offset < 0:
                     return -offset
         for b in range(B):  # minima and contacts, in parallel chunks of the run
@@ -690,7 +698,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm
             part_btw = np.empty(parts)
             part_nc = np.zeros(parts + 1, dtype=np.int64)
             for q in prange(parts):
-                sp_, bt_, nc_ = _track_range(S, group, base, N, M, False, cand_start,
+                sp_, bt_, nc_ = _track_range(S, group, orig, base, N, M, False, cand_start,
                                              cand_count, cand_buf, q * CHUNK,
                                              min(N, (q + 1) * CHUNK), prm[15],
                                              contacts[b, k], 0, False)
@@ -699,7 +707,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm
                 part_nc[q + 1] += part_nc[q]
             for q in prange(parts):
                 if part_nc[q + 1] > part_nc[q]:
-                    _track_range(S, group, base, N, M, False, cand_start, cand_count,
+                    _track_range(S, group, orig, base, N, M, False, cand_start, cand_count,
                                  cand_buf, q * CHUNK, min(N, (q + 1) * CHUNK), prm[15],
                                  contacts[b, k], part_nc[q], True)
             n_contacts[b, k] = part_nc[parts]
@@ -722,7 +730,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, home, noise, keys, prm, iprm
                               noise, trig, nbr, group, evaluate)
             for q in prange(chunks):
                 _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
-                             evaluate, Y, nbr, home, keys, psi_ref, theta_ref,
+                             evaluate, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                              trig, cand_start, cand_count, cand_buf, prm, iprm,
                              w_nom, w_alien, used, turn, eta, alien_now, K)
         for q in prange(chunks):

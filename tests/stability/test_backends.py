@@ -146,6 +146,50 @@ def test_crowded_contacts_and_candidates_grow_their_buffers():
     assert_same_runs(a, b)
 
 
+def _assert_identical_runs(a, b) -> None:
+    """The same bytes: trajectories, minima, contact events and counts."""
+    assert a.states.tobytes() == b.states.tobytes()
+    for name in ("min_separation", "min_separation_between", "collisions", "collisions_within",
+                 "collisions_between", "safety"):
+        assert np.asarray(getattr(a, name)).tobytes() == \
+            np.asarray(getattr(b, name)).tobytes(), name
+    assert len(a.collision_pairs) == len(b.collision_pairs)
+    for x, y in zip(a.collision_pairs, b.collision_pairs, strict=True):
+        assert np.asarray(x).tobytes() == np.asarray(y).tobytes()
+
+
+@pytest.mark.parametrize("sigma", [0.0, 30.0])
+def test_cell_order_changes_no_number(monkeypatch, sigma):
+    """The compiled backend keeps a cell-list swarm in cell order; held in batch order
+    instead (the reordering switched off) every number is the same, bit for bit: the sums,
+    the random draws, the contacts and their keys follow the batch index, not the position.
+    The scenario puts 80 UAVs of two groups into about 47 cells (3.4 UAVs within rho of each
+    at the start), with contacts: the order is far from the identity and some sums have terms
+    from several cells (sorting the candidates by position instead fails this test)."""
+    from swarmstab.stability.backend_numba import CompiledBackend
+
+    sc = Scenario(name="cells", dims=3, groups=(
+        Group(name="A", size=40, x=-150.0, spread=450.0, min_spacing=0.0),
+        Group(name="B", size=40, x=150.0, spread=450.0, min_spacing=0.0, heading_deg=180.0)),
+        rho=180.0, d_min=60.0, avoidance="gca", neighbour_search="kdtree", sigma=sigma,
+        collision_radius=40.0, horizon=12.0, record_every=10)
+    orders = []
+    reorder = CompiledBackend._reorder
+
+    def recording(self):
+        reorder(self)
+        orders.append(self.orig.copy())
+
+    monkeypatch.setattr(CompiledBackend, "_reorder", recording)
+    sorted_run = simulate(sc, seeds=[4, 5], backend="compiled")
+    assert any(np.count_nonzero(o != np.arange(o.size)) > o.size // 2 for o in orders)
+    monkeypatch.setattr(CompiledBackend, "_reorder", lambda self: None)
+    batch_order = simulate(sc, seeds=[4, 5], backend="compiled")
+    assert sum(batch_order.collisions) > 0
+    _assert_identical_runs(sorted_run, batch_order)
+    assert_same_runs(sorted_run, simulate(sc, seeds=[4, 5], backend="numpy"))
+
+
 def test_generated_kinematics_module_is_current():
     from pathlib import Path
 
