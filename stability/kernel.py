@@ -16,9 +16,9 @@ lists, so that both backends add the same numbers in the same order; the rule ar
 :mod:`swarmstab.stability.rules`, :mod:`swarmstab.stability.avoidance` and
 :meth:`swarmstab.stability.swarm.SwarmModel.commands` operation by operation, and the
 kinematics are the generated :func:`swarmstab.stability.kernel_kinematics.agent_rates`. The
-arc tangents and planar norms are the kernel's own inlined ones
-(:mod:`swarmstab.stability.kernel_math`, within 1 ulp of libm's): the backends agree to
-rounding, not bit for bit.
+arc tangents, the sines and cosines of the stage states and the planar norms are the kernel's
+own inlined ones (:mod:`swarmstab.stability.kernel_math`, within 1 ulp of libm's): the
+backends agree to rounding, not bit for bit.
 
 Scalar parameters travel in two arrays, ``prm`` (floats, :data:`PRM`) and ``iprm`` (integers,
 :data:`IPRM`), so that one compiled signature serves every scenario.
@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit, prange
 
 from swarmstab.stability.kernel_kinematics import agent_rates
-from swarmstab.stability.kernel_math import atan, atan2, hypot
+from swarmstab.stability.kernel_math import atan, atan2, hypot, sincos_rows
 
 #: Names of the float parameters, in the order of ``prm``.
 PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h", "boundary_v",
@@ -557,14 +557,21 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
     (``trig``: cos psi, sin psi, cos theta, sin theta) and, when the rules are evaluated, the
     records ``nbr`` (:data:`RECORD`) that the others sense, of ``lo_i .. hi_i - 1``."""
     h = dt if stage == 3 else 0.5 * dt
-    for i in range(lo_i, hi_i):
-        for c in range(5):
-            Y[c, i] = S[c, i] if stage == 0 else S[c, i] + h * K[stage - 1, c, i]
-        trig[0, i] = math.cos(Y[3, i])
-        trig[1, i] = math.sin(Y[3, i])
-        trig[2, i] = math.cos(Y[4, i])
-        trig[3, i] = math.sin(Y[4, i])
-        if evaluate:  # perceived positions move with the stage state
+    n = hi_i - lo_i
+    for c in range(5):  # over row views (unit stride from 0: the loops run in SIMD lanes)
+        y_row = Y[c, lo_i:hi_i]
+        s_row = S[c, lo_i:hi_i]
+        if stage == 0:
+            for t in range(n):
+                y_row[t] = s_row[t]
+        else:
+            k_row = K[stage - 1, c, lo_i:hi_i]
+            for t in range(n):
+                y_row[t] = s_row[t] + h * k_row[t]
+    sincos_rows(Y[3, lo_i:hi_i], trig[1, lo_i:hi_i], trig[0, lo_i:hi_i])
+    sincos_rows(Y[4, lo_i:hi_i], trig[3, lo_i:hi_i], trig[2, lo_i:hi_i])
+    if evaluate:  # perceived positions move with the stage state
+        for i in range(lo_i, hi_i):
             for c in range(3):
                 nbr[i, c] = Y[c, i] + noise[k, c, i]
             nbr[i, 3] = trig[0, i]

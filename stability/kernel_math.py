@@ -1,4 +1,5 @@
-"""Elementary functions of the compiled kernel, inlined: arc tangents and the planar norm.
+"""Elementary functions of the compiled kernel, inlined: arc tangents, sine and cosine, and the
+planar norm.
 
 The rules call the two-argument arc tangent ten times per UAV and rule evaluation (the
 azimuths and elevations of (12)-(25)); through libm each call is an out-of-line call into a
@@ -9,6 +10,14 @@ added in two parts. Its error is below 1 ulp; it differs from libm's ``atan2`` b
 1 ulp (``tests/stability/test_kernel_math.py``), as NumPy's own SIMD ``arctan2`` already does
 in some cases, so the backends agree to rounding, not bit for bit.
 
+:func:`sincos` is fdlibm's sine and cosine (FreeBSD's ``k_sin.c`` and ``k_cos.c`` after the
+medium-size Cody-Waite reduction of ``e_rem_pio2.c`` by pi/2 in three 33-bit parts), written
+without branches: the quadrant picks the kernel by selects, so that a loop of it over an array
+runs in SIMD lanes (:func:`sincos_rows`), where libm's ``sin`` and ``cos`` are two out-of-line
+calls per angle, 16 per agent-step of the kernel. Its error is below 1 ulp, so it differs from
+libm's by at most 1 ulp (``tests/stability/test_kernel_math.py``); NumPy's own ``sin`` and
+``cos`` on this machine's AVX-512 are not libm's either.
+
 :func:`hypot` is ``sqrt(x^2 + y^2)``: the planar distances here are metres and rule sums, far
 from overflow and underflow, where libm's scaling buys nothing.
 """
@@ -17,6 +26,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 # fdlibm s_atan.c: atan(0.5), atan(1), atan(1.5), atan(inf) in two parts, and the polynomial.
@@ -32,6 +42,23 @@ _A8, _A9, _A10 = (4.97687799461593236017e-02, -3.65315727442169155270e-02,
                   1.62858201153657823623e-02)
 _PI = 3.14159265358979311600e+00
 _PI_LO = 1.2246467991473531772e-16
+# fdlibm k_sin.c, k_cos.c (FreeBSD) and e_rem_pio2.c: the polynomials, 2/pi, and pi/2 in parts.
+_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, \
+    -1.98412698298579493134e-04
+_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, \
+    1.58969099521155010221e-10
+_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, \
+    2.48015872894767294178e-05
+_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, \
+    -1.13596475577881948265e-11
+_INVPIO2 = 6.36619772367581382433e-01
+_PIO2_1, _PIO2_1T = 1.57079632673412561417e+00, 6.07710050650619224932e-11
+_PIO2_2, _PIO2_2T = 6.07710050630396597660e-11, 2.02226624879595063154e-21
+_PIO2_3, _PIO2_3T = 2.02226624871116645580e-21, 8.47842766036889956997e-32
+_ROUND = 6755399441055744.0  # 1.5 * 2**52: x + _ROUND - _ROUND rounds x to an integer
+#: :func:`sincos` is accurate for ``|x| <= SINCOS_LIMIT`` (the multiple of pi/2 taken off has
+#: at most 20 bits, so that its products with the 33-bit parts of pi/2 are exact).
+SINCOS_LIMIT = 2.0**19 * 1.5707963267948966
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -82,9 +109,81 @@ def atan2(y: float, x: float) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _kernel_sin(x: float, y: float) -> float:
+    """``sin(x + y)`` for ``|x| <= pi/4``, ``|y|`` below half an ulp of ``x``: ``k_sin.c``."""
+    z = x * x
+    w = z * z
+    r = _S2 + z * (_S3 + z * _S4) + z * w * (_S5 + z * _S6)
+    v = z * x
+    return x - ((z * (0.5 * y - v * r) - y) - v * _S1)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _kernel_cos(x: float, y: float) -> float:
+    """``cos(x + y)`` for ``|x| <= pi/4``, ``|y|`` below half an ulp of ``x``: ``k_cos.c``."""
+    z = x * x
+    w = z * z
+    r = z * (_C1 + z * (_C2 + z * _C3)) + w * w * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    w = 1.0 - hz
+    return w + (((1.0 - w) - hz) + (z * r - x * y))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def sincos(x: float) -> tuple[float, float]:
+    """``(sin(x), cos(x))`` for ``|x| <= SINCOS_LIMIT``, within 1 ulp of libm's, branch-free.
+
+    ``x = n pi/2 + y0 + y1``: ``n`` the nearest integer to ``x 2/pi``, ``y0 + y1`` the
+    remainder to about 118 bits (``e_rem_pio2.c``'s second iteration, taken always; the third
+    where the remainder cancels below ``2^-49 |x|``); the quadrant ``n mod 4`` selects the
+    kernel and the sign. Outside the limit (and for infinities) the result is meaningless:
+    :func:`sincos_rows` redoes those arguments with libm; NaN gives NaN.
+    """
+    fn = (x * _INVPIO2 + _ROUND) - _ROUND
+    r1 = x - fn * _PIO2_1  # exact
+    w = fn * _PIO2_2
+    r = r1 - w
+    w = fn * _PIO2_2T - ((r1 - r) - w)
+    y0 = r - w
+    t = r
+    w3 = fn * _PIO2_3
+    r3 = t - w3
+    w3 = fn * _PIO2_3T - ((t - r3) - w3)
+    third = abs(y0) < abs(x) * 1.7763568394002505e-15  # 2^-49: the remainder cancelled
+    r = r3 if third else r
+    w = w3 if third else w
+    y0 = r - w
+    y1 = (r - y0) - w
+    ks = _kernel_sin(y0, y1)
+    kc = _kernel_cos(y0, y1)
+    q = fn - 4.0 * math.floor(0.25 * fn)  # n mod 4, in 0 .. 3
+    odd = q == 1.0 or q == 3.0
+    s = kc if odd else ks
+    c = ks if odd else kc
+    s = -s if q >= 2.0 else s
+    c = -c if (q == 1.0 or q == 2.0) else c
+    return s, c
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def sincos_rows(x: np.ndarray, sin_out: np.ndarray, cos_out: np.ndarray) -> None:
+    """``sin_out[t], cos_out[t] = sin(x[t]), cos(x[t])`` over three rows of equal length
+    (unit stride: the first loop runs in SIMD lanes); arguments beyond
+    :data:`SINCOS_LIMIT`, and infinities, are redone with libm."""
+    for t in range(x.shape[0]):
+        s, c = sincos(x[t])
+        sin_out[t] = s
+        cos_out[t] = c
+    for t in range(x.shape[0]):
+        if abs(x[t]) > SINCOS_LIMIT:
+            sin_out[t] = math.sin(x[t])
+            cos_out[t] = math.cos(x[t])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def hypot(x: float, y: float) -> float:
     """``sqrt(x^2 + y^2)`` (no overflow scaling: the kernel's arguments are far from it)."""
     return math.sqrt(x * x + y * y)
 
 
-__all__ = ["atan", "atan2", "atan_positive", "hypot"]
+__all__ = ["SINCOS_LIMIT", "atan", "atan2", "atan_positive", "hypot", "sincos", "sincos_rows"]

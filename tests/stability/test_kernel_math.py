@@ -89,3 +89,44 @@ def test_hypot_is_the_rounded_planar_norm(rng):
     got = np.array([kernel_math.hypot(a, b) for a, b in zip(x, y, strict=True)])
     assert _ulps(got, np.hypot(x, y)).max() <= 1.0
     assert kernel_math.hypot(3.0, 4.0) == 5.0
+
+
+@njit(cache=False)
+def _sincos_all(x, s, c):
+    kernel_math.sincos_rows(x, s, c)
+
+
+def _libm_sincos(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def one(f, v):
+        try:
+            return f(v)
+        except ValueError:  # math.sin(inf): libm's NaN
+            return math.nan
+    return (np.array([one(math.sin, v) for v in x]), np.array([one(math.cos, v) for v in x]))
+
+
+@pytest.mark.parametrize("half_width", [1e-3, 8.0, 1e5, 1.1 * kernel_math.SINCOS_LIMIT])
+def test_sincos_within_one_ulp_of_libm(rng, half_width):
+    # the kernel's angles (a few radians), tiny ones, and beyond the reduction's limit (libm)
+    x = rng.uniform(-half_width, half_width, 100_000)
+    s, c = np.empty_like(x), np.empty_like(x)
+    _sincos_all(x, s, c)
+    want_s, want_c = _libm_sincos(x)
+    assert _ulps(s, want_s).max() <= 1.0
+    assert _ulps(c, want_c).max() <= 1.0
+
+
+def test_sincos_near_multiples_of_half_pi_zeros_and_non_finite():
+    # where the remainder cancels (cos(pi/2) = 6.1e-17 must keep its digits), signed zeros,
+    # subnormals, infinities and NaN as libm
+    x = np.array([q * math.pi / 2 for q in range(-64, 65)]
+                 + [0.0, -0.0, 5e-324, -5e-324, 1e-300, math.inf, -math.inf, math.nan, 1e300])
+    x = np.concatenate([x, np.nextafter(x, math.inf), np.nextafter(x, -math.inf)])
+    s, c = np.empty_like(x), np.empty_like(x)
+    _sincos_all(x, s, c)
+    want_s, want_c = _libm_sincos(x)
+    for got, want in ((s, want_s), (c, want_c)):
+        nan = np.isnan(want)
+        assert np.array_equal(np.isnan(got), nan)
+        assert _ulps(got[~nan], want[~nan]).max() <= 1.0
+        assert np.array_equal(np.signbit(got[~nan]), np.signbit(want[~nan]))
