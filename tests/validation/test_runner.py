@@ -109,7 +109,9 @@ def _nan(x):
 
 
 SWEEP = """
-import pathlib, sys
+import pathlib, signal, sys
+# Ctrl-C as in a terminal, also when the test runs in a background job (which ignores SIGINT)
+signal.signal(signal.SIGINT, signal.default_int_handler)
 from swarmstab.validation.runner import Task, run_tasks
 from tests.validation.test_runner import _slow
 try:
