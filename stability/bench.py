@@ -112,12 +112,15 @@ def flops_per_agent_step(candidates: float, within: float | None = None) -> dict
     a square root and a comparison (10), and one within rho 8 more for the sums it enters
     (own, close, alignment, nearest); the rules cost about 10 two-argument arc tangents and 6
     planar norms (:mod:`swarmstab.stability.kernel_math`: about 30 and 4 flops) plus about 100
-    arithmetic operations. Per step: 4 evaluations, the kinematics (2 sincos, counted as 20
-    flops each, + 6) and the RK4 update (5 components x 8).
+    arithmetic operations. Per RK4 stage besides: the stage state (5 components x 2), the
+    sines and cosines of its two angles (:func:`swarmstab.stability.kernel_math.sincos`:
+    about 82 flops a pair, reduction, both kernels and the quadrant's selects) and the
+    kinematics (8). Per step: 4 stages and the RK4 update (5 components x 8).
     """
     within = candidates if within is None else within
     per_eval = candidates * 10.0 + within * 8.0 + 10 * 30.0 + 6 * 4.0 + 100.0
-    per_step = 4 * per_eval + (2 * 20.0 + 6) + 5 * 8
+    per_stage = 5 * 2.0 + 2 * 82.0 + 8.0
+    per_step = 4 * (per_eval + per_stage) + 5 * 8
     return {"per_evaluation": per_eval, "per_agent_step": per_step}
 
 
