@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
+import mpmath
 import numpy as np
 import pytest
 from numba import njit
@@ -130,3 +132,35 @@ def test_sincos_near_multiples_of_half_pi_zeros_and_non_finite():
         assert np.array_equal(np.isnan(got), nan)
         assert _ulps(got[~nan], want[~nan]).max() <= 1.0
         assert np.array_equal(np.signbit(got[~nan]), np.signbit(want[~nan]))
+
+
+def _doubles_nearest_half_pi_multiples(remainder_below: Fraction) -> np.ndarray:
+    """The doubles nearest to ``k pi/2``, ``k = 1 .. 2^19`` (the reduction's whole range),
+    whose distance to ``k pi/2`` is below ``remainder_below``: found in exact rational
+    arithmetic against a 280-bit pi/2."""
+    mpmath.mp.prec = 300
+    half_pi = Fraction(int(mpmath.floor(mpmath.pi / 2 * 2**280)), 2**280)
+    out = []
+    for k in range(1, 2**19 + 1):
+        exact = k * half_pi
+        x = float(exact)  # correctly rounded
+        if abs(Fraction(x) - exact) < remainder_below:
+            out.append(x)
+    return np.array(out)
+
+
+def test_sincos_is_correctly_rounded_where_the_reduction_cancels():
+    # The hardest arguments of the reduction: the doubles within 2^-46 of a multiple of pi/2
+    # (1101 of them up to SINCOS_LIMIT; the closest, 29 pi/2, within 2^-60.5). There sin or
+    # cos is the remainder itself, and the other one is 1 to the last bit, so a reduction
+    # that keeps every bit of the remainder gives the correctly rounded values: equal to a
+    # 300-bit reference. (Without e_rem_pio2's third iteration 20 of them are 1 ulp off.)
+    x = _doubles_nearest_half_pi_multiples(Fraction(1, 2**46))
+    assert x.size > 1000
+    s, c = np.empty_like(x), np.empty_like(x)
+    _sincos_all(x, s, c)
+    mpmath.mp.prec = 300
+    want_s = np.array([float(mpmath.sin(mpmath.mpf(v))) for v in x])
+    want_c = np.array([float(mpmath.cos(mpmath.mpf(v))) for v in x])
+    assert np.array_equal(s, want_s)
+    assert np.array_equal(c, want_c)
