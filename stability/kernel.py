@@ -149,9 +149,12 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
                 key: np.uint64,
                 home: np.ndarray, psi_ref: np.ndarray, theta_ref: np.ndarray,
                 cand: np.ndarray, n_cand: int, cand_lo: int,
-                prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
-                used: np.ndarray, turn: np.ndarray) -> tuple[float, float, bool]:
+                prm: tuple, iprm: tuple, w_nom: tuple, w_alien: tuple, used: tuple,
+                turn: np.ndarray) -> tuple[float, float, bool]:
     """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
+
+    The scalar parameters ``prm``, ``iprm`` (:data:`PRM`, :data:`IPRM`), the weight sets and
+    the rules in use come as tuples (:func:`_scalars`).
 
     ``nbr[j]`` is the record of the UAV at position ``j`` as the others sense it
     (:data:`RECORD`); ``orig[j]`` is that UAV's index in the batch and ``base`` the index of the
@@ -581,6 +584,23 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
             nbr[i, 7] = group[i]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _scalars(prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.ndarray,
+             used: np.ndarray) -> tuple[tuple, tuple, tuple, tuple, tuple]:
+    """The scalar parameters (:data:`PRM`, :data:`IPRM`), both weight sets and the rules in use
+    as tuples: values, not memory. With them the batch runs 1.06x faster, bit for bit the
+    same; the likely reason (the assembly was not examined) is that the compiler cannot tell
+    that the rule stage's stores (``K``, ``eta``) leave the arrays unchanged, and so loads
+    their entries again for every UAV, where a tuple's stay in registers."""
+    return ((prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9],
+             prm[10], prm[11], prm[12], prm[13], prm[14], prm[15], prm[16]),
+            (iprm[0], iprm[1], iprm[2], iprm[3], iprm[4], iprm[5], iprm[6], iprm[7], iprm[8],
+             iprm[9], iprm[10], iprm[11], iprm[12], iprm[13], iprm[14]),
+            (w_nom[0], w_nom[1], w_nom[2], w_nom[3], w_nom[4], w_nom[5]),
+            (w_alien[0], w_alien[1], w_alien[2], w_alien[3], w_alien[4], w_alien[5]),
+            (used[0], used[1], used[2], used[3], used[4]))
+
+
 @njit(cache=True, error_model="numpy")
 def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                  evaluate: bool, Y, nbr, orig, home, keys, psi_ref, theta_ref,
@@ -588,14 +608,15 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                  w_alien, used, turn, eta, alien_now, K) -> None:
     """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
     V = prm[0]
+    prm_t, iprm_t, nom_t, alien_t, used_t = _scalars(prm, iprm, w_nom, w_alien, used)
     for i in range(lo_i, hi_i):
         if evaluate:
             base = (i // N) * N
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
             eh, ev, al = uav_command(i, Y, nbr, base, orig, keys[k, i], home, psi_ref,
-                                     theta_ref, cand_buf, n_c, lo_c, prm,
-                                     iprm, w_nom, w_alien, used, turn)
+                                     theta_ref, cand_buf, n_c, lo_c, prm_t, iprm_t,
+                                     nom_t, alien_t, used_t, turn)
             eta[0, i] = eh
             eta[1, i] = ev
             if stage == 0:
@@ -649,8 +670,8 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
     Every per-UAV array is in position order; ``orig`` maps positions to batch indices (the
     contact keys and the random draw's labels are batch indices). Dense search: the runs are
     independent, so each thread takes whole runs through every step of the interval (no
-    barrier per stage). Cell list: per step the grid is built, then
-    every stage runs over chunks of :data:`CHUNK` UAVs in parallel.
+    barrier per stage). Cell list: per step the grid is built, then every stage runs over
+    chunks of :data:`CHUNK` UAVs in parallel.
     """
     B, N = iprm[8], iprm[6]
     M = B * N

@@ -213,6 +213,27 @@ def test_kernel_kinematics_match_the_symbolic_agent_model(rng):
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14)
 
 
+
+def test_the_kernels_parameter_tuples_carry_every_entry(rng):
+    """The rule stage reads the scalar parameters, the weight sets and the rules in use as
+    tuples (``kernel._scalars``): each tuple holds every entry of the array the backend
+    builds, in order (distinct random values, so that a dropped or swapped entry shows)."""
+    from swarmstab.stability import kernel
+    from swarmstab.stability.backend_numba import parameters
+    from swarmstab.stability.swarm import rules_in_use, weight_vectors
+
+    sc = PRESETS["gca-3d"]
+    prm, iprm = parameters(sc, 2, 10, True)
+    w_nom, w_alien = weight_vectors(sc)
+    used = rules_in_use(sc, w_nom, w_alien)
+    arrays = (rng.permutation(prm.size) + 0.5, rng.permutation(iprm.size),
+              rng.permutation(w_nom.size) + 0.25, rng.permutation(w_alien.size) + 0.75,
+              rng.permutation(used.size) % 2 == 0)
+    assert [a.size for a in arrays] == [len(kernel.PRM), len(kernel.IPRM), w_nom.size,
+                                        w_alien.size, used.size]
+    for got, want in zip(kernel._scalars(*arrays), arrays, strict=True):
+        assert np.array_equal(np.array(got), want)
+
 def test_backend_selection(monkeypatch):
     monkeypatch.delenv(backends.ENV, raising=False)
     assert backends.resolve_backend("auto") == "compiled"
