@@ -213,7 +213,6 @@ def test_kernel_kinematics_match_the_symbolic_agent_model(rng):
         np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14)
 
 
-
 def test_the_kernels_parameter_tuples_carry_every_entry(rng):
     """The rule stage reads the scalar parameters, the weight sets and the rules in use as
     tuples (``kernel._scalars``): each tuple holds every entry of the array the backend
@@ -233,6 +232,7 @@ def test_the_kernels_parameter_tuples_carry_every_entry(rng):
                                         w_alien.size, used.size]
     for got, want in zip(kernel._scalars(*arrays), arrays, strict=True):
         assert np.array_equal(np.array(got), want)
+
 
 def test_backend_selection(monkeypatch):
     monkeypatch.delenv(backends.ENV, raising=False)

@@ -138,8 +138,8 @@ def _doubles_nearest_half_pi_multiples(remainder_below: Fraction) -> np.ndarray:
     """The doubles nearest to ``k pi/2``, ``k = 1 .. 2^19`` (the reduction's whole range),
     whose distance to ``k pi/2`` is below ``remainder_below``: found in exact rational
     arithmetic against a 280-bit pi/2."""
-    mpmath.mp.prec = 300
-    half_pi = Fraction(int(mpmath.floor(mpmath.pi / 2 * 2**280)), 2**280)
+    with mpmath.workprec(300):
+        half_pi = Fraction(int(mpmath.floor(mpmath.pi / 2 * 2**280)), 2**280)
     out = []
     for k in range(1, 2**19 + 1):
         exact = k * half_pi
@@ -159,8 +159,8 @@ def test_sincos_is_correctly_rounded_where_the_reduction_cancels():
     assert x.size > 1000
     s, c = np.empty_like(x), np.empty_like(x)
     _sincos_all(x, s, c)
-    mpmath.mp.prec = 300
-    want_s = np.array([float(mpmath.sin(mpmath.mpf(v))) for v in x])
-    want_c = np.array([float(mpmath.cos(mpmath.mpf(v))) for v in x])
+    with mpmath.workprec(300):
+        want_s = np.array([float(mpmath.sin(mpmath.mpf(v))) for v in x])
+        want_c = np.array([float(mpmath.cos(mpmath.mpf(v))) for v in x])
     assert np.array_equal(s, want_s)
     assert np.array_equal(c, want_c)
