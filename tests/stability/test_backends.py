@@ -216,7 +216,8 @@ def test_kernel_kinematics_match_the_symbolic_agent_model(rng):
 def test_the_kernels_parameter_tuples_carry_every_entry(rng):
     """The rule stage reads the scalar parameters, the weight sets and the rules in use as
     tuples (``kernel._scalars``): each tuple holds every entry of the array the backend
-    builds, in order (distinct random values, so that a dropped or swapped entry shows)."""
+    builds, in order (distinct random values, and each rule switched on alone, so that a
+    dropped or swapped entry shows)."""
     from swarmstab.stability import kernel
     from swarmstab.stability.backend_numba import parameters
     from swarmstab.stability.swarm import rules_in_use, weight_vectors
@@ -225,13 +226,14 @@ def test_the_kernels_parameter_tuples_carry_every_entry(rng):
     prm, iprm = parameters(sc, 2, 10, True)
     w_nom, w_alien = weight_vectors(sc)
     used = rules_in_use(sc, w_nom, w_alien)
-    arrays = (rng.permutation(prm.size) + 0.5, rng.permutation(iprm.size),
-              rng.permutation(w_nom.size) + 0.25, rng.permutation(w_alien.size) + 0.75,
-              rng.permutation(used.size) % 2 == 0)
-    assert [a.size for a in arrays] == [len(kernel.PRM), len(kernel.IPRM), w_nom.size,
-                                        w_alien.size, used.size]
-    for got, want in zip(kernel._scalars(*arrays), arrays, strict=True):
-        assert np.array_equal(np.array(got), want)
+    values = (rng.permutation(prm.size) + 0.5, rng.permutation(iprm.size),
+              rng.permutation(w_nom.size) + 0.25, rng.permutation(w_alien.size) + 0.75)
+    assert [a.size for a in values] == [len(kernel.PRM), len(kernel.IPRM), w_nom.size,
+                                        w_alien.size]
+    for alone in np.eye(used.size, dtype=bool):
+        arrays = (*values, alone)
+        for got, want in zip(kernel._scalars(*arrays), arrays, strict=True):
+            assert np.array_equal(np.array(got), want)
 
 
 def test_backend_selection(monkeypatch):
