@@ -95,6 +95,7 @@ class CompiledBackend:
         self.cand_buf = np.empty(1 if self.dense else 64 * self.M, dtype=np.int64)
         self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
         self.orig = np.arange(self.M, dtype=np.int64)  # batch index of the UAV at each position
+        self.orig_positions = np.arange(self.M, dtype=np.int64)  # the identity permutation
 
     @property
     def X(self) -> np.ndarray:
@@ -105,20 +106,17 @@ class CompiledBackend:
 
     def _reorder(self) -> None:
         """Cell list only: sort the UAVs of every run by their cell (side ``rho`` plus the
-        skin; row-major over x, y, z), carrying every per-UAV array and ``orig`` along."""
+        skin; :func:`swarmstab.stability.kernel.cell_order`), carrying every per-UAV array and
+        ``orig`` along."""
         if self.dense:
             return
         side = self.prm[kernel.PRM.index("rho")] + self.prm[kernel.PRM.index("skin")]
-        P = self.S[:3].reshape(3, self.B, self.N)
-        cell = np.floor((P - P.min(axis=2, keepdims=True)) / side).astype(np.int64)
-        width = cell.max(axis=(1, 2)) + 1
-        key = (cell[0] * width[1] + cell[1]) * width[2] + cell[2]
-        perm = (np.argsort(key, axis=1, kind="stable")
-                + self.N * np.arange(self.B)[:, None]).ravel()
-        self.S = np.ascontiguousarray(self.S[:, perm])
-        self.home = np.ascontiguousarray(self.home[:, perm])
-        for name in ("psi_ref", "theta_ref", "engaged", "group", "orig"):
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[perm]))
+        perm = kernel.cell_order(self.S, self.B, self.N, side)
+        if np.array_equal(perm, self.orig_positions):
+            return  # nothing moved to another cell
+        for name in ("S", "home", "psi_ref", "theta_ref", "engaged", "group", "orig"):
+            # take: for the (5, M) state 7x faster than fancy indexing and a contiguous copy
+            setattr(self, name, np.take(getattr(self, name), perm, axis=-1))
 
     def _call(self, noise: np.ndarray, keys: np.ndarray, contacts: np.ndarray,
               n_contacts: np.ndarray) -> int:
@@ -138,9 +136,9 @@ class CompiledBackend:
         """Advance ``len(keys)`` steps (see :meth:`NumpyBackend.advance`)."""
         n = len(keys)
         self._reorder()
-        eps = np.zeros((n, 3, self.M)) if noise is None else \
+        eps = np.zeros((n, 3, 0)) if noise is None else \
             np.ascontiguousarray(np.transpose(noise, (0, 2, 1))[:, :, self.orig])
-        keys = np.ascontiguousarray(np.asarray(keys, dtype=np.uint64)[:, self.orig])
+        keys = np.ascontiguousarray(keys, dtype=np.uint64)  # batch order: the kernel maps it
         saved = [a.copy() for a in (self.S, self.psi_ref, self.theta_ref, self.engaged,
                                     self.tracker.min_separation, self.tracker.min_between)]
         while True:
@@ -158,9 +156,10 @@ class CompiledBackend:
                              self.tracker.min_separation, self.tracker.min_between), saved,
                             strict=True):
                 a[...] = b
-        kept = np.arange(self.cap)[None, :] < n_contacts[:, :, None]  # (B, steps, cap)
+        width = int(n_contacts.max(initial=0))  # the buffer's columns in use
+        kept = np.arange(width)[None, :] < n_contacts[:, :, None]  # (B, steps, width)
         for k in range(n):  # sorted: the kernel writes them in position order
-            self.tracker.record_contacts(np.sort(contacts[:, k][kept[:, k]]))
+            self.tracker.record_contacts(np.sort(contacts[:, k, :width][kept[:, k]]))
 
 
 __all__ = ["FIRST_CALL_SECONDS", "PARALLEL_MIN_UAVS", "CompiledBackend", "parameters"]

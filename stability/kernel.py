@@ -33,7 +33,15 @@ import numpy as np
 from numba import njit, prange
 
 from swarmstab.stability.kernel_kinematics import agent_rates
-from swarmstab.stability.kernel_math import atan, atan2, hypot, sincos_rows
+from swarmstab.stability.kernel_math import (
+    LANES,
+    atan,
+    atan2,
+    atan2_lanes,
+    hypot,
+    lane_buffer,
+    sincos_rows,
+)
 
 #: Names of the float parameters, in the order of ``prm``.
 PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h", "boundary_v",
@@ -47,6 +55,17 @@ AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
 SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
 
 COINCIDENT = 1e-9
+#: UAVs per parallel chunk of the cell-list path.
+CHUNK = 256
+#: The arc tangents a rule evaluation asks for, one slot of ``lanes`` each (:func:`uav_command`):
+#: azimuth and elevation of cohesion (12)-(13), of following (14)-(19) the azimuth and both
+#: neighbours' elevations, azimuth and elevation of homing (20)-(21) and of dispersion
+#: (22)-(23), the azimuth of alignment (24)-(25).
+ANGLES = ("cohesion_az", "cohesion_el", "following_az", "following_el_nearest",
+          "following_el_random", "homing_az", "homing_el", "dispersion_az", "dispersion_el",
+          "alignment_az")
+(_COH_AZ, _COH_EL, _FOL_AZ, _FOL_EL_NEAREST, _FOL_EL_RANDOM, _HOM_AZ, _HOM_EL, _DIS_AZ, _DIS_EL,
+ _ALI_AZ) = range(len(ANGLES))
 #: The record of a UAV as its neighbours sense it, one row of ``nbr`` per UAV: the perceived
 #: position, cos psi, sin psi, theta, psi, the group. The neighbour loop of
 #: :func:`uav_command` reads one contiguous row (a cache line) per candidate.
@@ -109,17 +128,31 @@ def _azimuth(dx: float, dy: float, arctan: bool) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _toward(ox: float, oy: float, oz: float, active: bool,
-            vertical: bool, arctan: bool) -> tuple[float, float, bool]:
-    """:func:`swarmstab.stability.rules.toward`: azimuth, elevation, activity. The angles of an
-    inactive rule (weight times 0) and the elevation in 2D are never used: not computed."""
+def _azimuth_args(dx: float, dy: float, arctan: bool) -> tuple[float, float]:
+    """:func:`_azimuth` of ``(dx, dy)`` as the arguments of an ``atan2``: ``(dy, dx)``, or for
+    the printed arctan of the ratio ``(dy / dx, 1)`` (``(+-dy, 0)`` or ``(0, 0)`` where ``dx``
+    is zero)."""
+    if not arctan:
+        return dy, dx
+    if dx != 0.0:
+        return dy / dx, 1.0
+    return (dy if dy != 0.0 else 0.0), 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _toward_args(ox: float, oy: float, oz: float, active: bool, vertical: bool,
+                 arctan: bool) -> tuple[bool, float, float, float, float]:
+    """:func:`swarmstab.stability.rules.toward` as arc tangents to ask for: the activity and
+    the ``atan2`` arguments of the azimuth and the elevation. An inactive rule (weight times 0)
+    and the elevation in 2D ask for ``atan2(0, 1)``, never used."""
     length = math.sqrt(ox * ox + oy * oy + oz * oz)
     on = active and length > COINCIDENT
     if not on:
-        return 0.0, 0.0, False
-    psi = _azimuth(ox, oy, arctan)
-    theta = atan2(oz, hypot(ox, oy)) if vertical else 0.0
-    return psi, theta, True
+        return False, 0.0, 1.0, 0.0, 1.0
+    ya, xa = _azimuth_args(ox, oy, arctan)
+    if vertical:
+        return True, ya, xa, oz, hypot(ox, oy)
+    return True, ya, xa, 0.0, 1.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -150,7 +183,8 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
                 home: np.ndarray, psi_ref: np.ndarray, theta_ref: np.ndarray,
                 cand: np.ndarray, n_cand: int, cand_lo: int,
                 prm: tuple, iprm: tuple, w_nom: tuple, w_alien: tuple, used: tuple,
-                turn: np.ndarray) -> tuple[float, float, bool]:
+                turn: np.ndarray, lanes: np.ndarray,
+                scores: np.ndarray) -> tuple[float, float, bool]:
     """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
 
     The scalar parameters ``prm``, ``iprm`` (:data:`PRM`, :data:`IPRM`), the weight sets and
@@ -163,6 +197,12 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
     ``orig`` (the order of the NumPy path's sums), or, when ``n_cand < 0``, every position
     ``cand_lo .. cand_lo - n_cand - 1`` of the run (dense search, where ``orig`` is the
     identity).
+
+    The rules' arc tangents go through ``lanes`` (:func:`~swarmstab.stability.kernel_math.
+    lane_buffer`): each is asked in its slot (:data:`ANGLES`), all are answered at once in SIMD
+    lanes (:func:`~swarmstab.stability.kernel_math.atan2_lanes`), and the turns are then summed
+    in the order of (10)-(11). On the cell list, ``scores[cand_lo + c]`` is the random draw of
+    candidate ``c`` at this step (:func:`_scores`); the dense search draws it here.
     """
     rho, rho_col, rho_exp = prm[2], prm[3], prm[4]
     theta_max = prm[10]
@@ -241,7 +281,7 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
             best_d = d
             best_j = j
             nx, ny, nz = dx, dy, dz
-        sc = _score(key, np.uint64(orig[j] - base))
+        sc = _score(key, np.uint64(orig[j] - base)) if dense else scores[cand_lo + c]
         if sc < best_s:
             best_s = sc
             rand_j = j
@@ -267,10 +307,6 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
         pref, tref = psi_ref[i], theta_ref[i]
     else:
         pref, tref = psi, theta
-    f1 = _turn_direction(pref, rx, ry, cx, cy, turn, iprm[14] == 1)
-    f2 = 1.0 if rz >= cz else -1.0
-    psi_av = _wrap(pref + f1 * PI / 2)
-    theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
     boost = False
     if mode == 1 and scheme == 1:
         out = hypot(mx, my) > prm[8] or abs(mz) > prm[9]
@@ -296,8 +332,11 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
     else:
         W0, W1, W2, W3, W4, W5 = w_nom[0], w_nom[1], w_nom[2], w_nom[3], w_nom[4], w_nom[5]
     w_c = prm[11] if boost else W0
-    dpsi = W5 * w_av * _wrap(psi_av - psi)
-    dtheta = W5 * w_av * (theta_av - theta)
+    # the rules' arc tangents: asked in the slots of ``lanes`` (:data:`ANGLES`), answered at
+    # once in SIMD lanes, then summed in the order of (10)-(11)
+    for t in range(LANES):
+        lanes[0, t], lanes[1, t] = 0.0, 1.0
+    coh_on = False
     if used[0]:  # cohesion (12)-(13)
         if iprm[3] == 1:
             cnt = own_n
@@ -306,41 +345,44 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
             cnt = own_n - close_n
             tx, ty, tz = ((ox - qx) / cnt, (oy - qy) / cnt, (oz - qz) / cnt) if cnt > 0 \
                 else (0.0, 0.0, 0.0)
-        p_t, t_t, act = _toward(tx, ty, tz, cnt > 0, vertical, arctan)
-        if act:
-            dpsi += w_c * _wrap(p_t - psi)
-            dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
-    if used[1] and best_d > COINCIDENT and best_d < np.inf:  # following (14)-(19)
+        coh_on, ya, xa, ye, xe = _toward_args(tx, ty, tz, cnt > 0, vertical, arctan)
+        lanes[0, _COH_AZ], lanes[1, _COH_AZ] = ya, xa
+        lanes[0, _COH_EL], lanes[1, _COH_EL] = ye, xe
+    fol_on = used[1] and best_d > COINCIDENT and best_d < np.inf  # following (14)-(19)
+    fol_mean = arctan or arithmetic  # the azimuth from the two azimuths, not from the sum
+    p_fol = 0.0
+    if fol_on:
         same = best_j == rand_j
         hn = hypot(nx, ny)
         hr = hn if same else hypot(rx_, ry_)
-        sx = nx / hn if hn > 0 else 1.0
-        sy = ny / hn if hn > 0 else 0.0
-        sx += rx_ / hr if hr > 0 else 1.0
-        sy += ry_ / hr if hr > 0 else 0.0
-        if arctan or arithmetic:
+        if fol_mean:
             pn = _azimuth(nx, ny, arctan)
             pr = pn if same else _azimuth(rx_, ry_, arctan)
             if arithmetic:
-                p_t = 0.5 * (pn + pr)
+                p_fol = 0.5 * (pn + pr)
             else:
                 ssum, csum = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
-                p_t = pn if hypot(ssum, csum) < 1e-12 else atan2(ssum, csum)
+                p_fol = pn if hypot(ssum, csum) < 1e-12 else atan2(ssum, csum)
         else:
-            p_t = atan2(ny, nx) if hypot(sy, sx) < 1e-12 else atan2(sy, sx)
-        if vertical:
-            en = atan2(nz, hn)
-            t_t = 0.5 * (en + (en if same else atan2(rz_, hr)))
-        else:
-            t_t = 0.0
-        dpsi += W1 * _wrap(p_t - psi)
-        dtheta += W1 * (_clip(t_t, -theta_max, theta_max) - theta)
+            sx = nx / hn if hn > 0 else 1.0
+            sy = ny / hn if hn > 0 else 0.0
+            sx += rx_ / hr if hr > 0 else 1.0
+            sy += ry_ / hr if hr > 0 else 0.0
+            if hypot(sy, sx) < 1e-12:
+                lanes[0, _FOL_AZ], lanes[1, _FOL_AZ] = ny, nx
+            else:
+                lanes[0, _FOL_AZ], lanes[1, _FOL_AZ] = sy, sx
+        if vertical:  # the elevation is the mean of both neighbours'
+            lanes[0, _FOL_EL_NEAREST], lanes[1, _FOL_EL_NEAREST] = nz, hn
+            ye, xe = (nz, hn) if same else (rz_, hr)
+            lanes[0, _FOL_EL_RANDOM], lanes[1, _FOL_EL_RANDOM] = ye, xe
+    hom_on = False
     if used[2]:  # homing (20)-(21)
-        p_t, t_t, act = _toward(home[0, i] - px, home[1, i] - py, home[2, i] - pz, True,
-                                vertical, arctan)
-        if act:
-            dpsi += W2 * _wrap(p_t - psi)
-            dtheta += W2 * (_clip(t_t, -theta_max, theta_max) - theta)
+        hom_on, ya, xa, ye, xe = _toward_args(home[0, i] - px, home[1, i] - py, home[2, i] - pz,
+                                             True, vertical, arctan)
+        lanes[0, _HOM_AZ], lanes[1, _HOM_AZ] = ya, xa
+        lanes[0, _HOM_EL], lanes[1, _HOM_EL] = ye, xe
+    dis_on = False
     if used[3]:  # dispersion (22)-(23)
         if disp == 0:
             has = close_n > 0
@@ -361,19 +403,45 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
             tx, ty, tz = tx, -ty, -tz
         else:
             tx, ty, tz = -tx, -ty, -tz
-        p_t, t_t, act = _toward(tx, ty, tz, has, vertical, arctan)
-        if act:
-            dpsi += W3 * _wrap(p_t - psi)
-            dtheta += W3 * (_clip(t_t, -theta_max, theta_max) - theta)
-    if used[4] and own_n > 0:  # alignment (24)-(25)
-        if arithmetic:
-            p_t = ps_s / own_n
-        else:
-            p_t = psi if hypot(sin_s, cos_s) < 1e-12 else atan2(sin_s, cos_s)
+        dis_on, ya, xa, ye, xe = _toward_args(tx, ty, tz, has, vertical, arctan)
+        lanes[0, _DIS_AZ], lanes[1, _DIS_AZ] = ya, xa
+        lanes[0, _DIS_EL], lanes[1, _DIS_EL] = ye, xe
+    ali_on = used[4] and own_n > 0  # alignment (24)-(25)
+    ali_sum = not arithmetic and not hypot(sin_s, cos_s) < 1e-12
+    if ali_on and ali_sum:
+        lanes[0, _ALI_AZ], lanes[1, _ALI_AZ] = sin_s, cos_s
+    atan2_lanes(lanes)
+    if w_av != 0.0:  # the avoidance turn (27)-(30); with weight 0 its term is 0
+        f1 = _turn_direction(pref, rx, ry, cx, cy, turn, iprm[14] == 1)
+        f2 = 1.0 if rz >= cz else -1.0
+        psi_av = _wrap(pref + f1 * PI / 2)
+        theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
+        dpsi = W5 * w_av * _wrap(psi_av - psi)
+        dtheta = W5 * w_av * (theta_av - theta)
+    else:
+        dpsi = dtheta = 0.0
+    if coh_on:
+        dpsi += w_c * _wrap(lanes[2, _COH_AZ] - psi)
+        t_t = lanes[2, _COH_EL] if vertical else 0.0
+        dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
+    if fol_on:
+        p_t = p_fol if fol_mean else lanes[2, _FOL_AZ]
+        t_t = 0.5 * (lanes[2, _FOL_EL_NEAREST] + lanes[2, _FOL_EL_RANDOM]) if vertical else 0.0
+        dpsi += W1 * _wrap(p_t - psi)
+        dtheta += W1 * (_clip(t_t, -theta_max, theta_max) - theta)
+    if hom_on:
+        dpsi += W2 * _wrap(lanes[2, _HOM_AZ] - psi)
+        t_t = lanes[2, _HOM_EL] if vertical else 0.0
+        dtheta += W2 * (_clip(t_t, -theta_max, theta_max) - theta)
+    if dis_on:
+        dpsi += W3 * _wrap(lanes[2, _DIS_AZ] - psi)
+        t_t = lanes[2, _DIS_EL] if vertical else 0.0
+        dtheta += W3 * (_clip(t_t, -theta_max, theta_max) - theta)
+    if ali_on:
+        p_t = ps_s / own_n if arithmetic else (lanes[2, _ALI_AZ] if ali_sum else psi)
         t_t = th_s / own_n
-        on = W4
-        dpsi += on * _wrap(p_t - psi)
-        dtheta += on * (_clip(t_t, -theta_max, theta_max) - theta)
+        dpsi += W4 * _wrap(p_t - psi)
+        dtheta += W4 * (_clip(t_t, -theta_max, theta_max) - theta)
     if not vertical:
         dtheta = 0.0
     k = prm[1]
@@ -381,12 +449,12 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _grid_scan(S: np.ndarray, base: int, N: int, side: float, lox: float, loy: float,
-               loz: float, nxc: int, nyc: int, nzc: int, counts: np.ndarray,
-               order: np.ndarray, cell_of: np.ndarray, i: int, cutoff: float,
-               reach: np.ndarray, out: np.ndarray, write: bool) -> int:
-    """Candidates of UAV ``i`` in the 27 cells around its own (written to ``out`` when
-    ``write``); returns how many there are."""
+def _grid_scan(S: np.ndarray, base: int, N: int, nxc: int, nyc: int, nzc: int,
+               counts: np.ndarray, order: np.ndarray, cell_of: np.ndarray, i: int,
+               cutoff: float, reach: np.ndarray, out: np.ndarray, at: int, end: int) -> int:
+    """Candidates of UAV ``i`` in the 27 cells around its own, written to ``out[at:end]``
+    (as many as fit); returns how many there are. Without branches on the distance: every
+    UAV looked at is written, and kept by advancing the count."""
     q0 = cell_of[i - base]
     c = q0 % nzc
     b = (q0 // nzc) % nyc
@@ -398,27 +466,30 @@ def _grid_scan(S: np.ndarray, base: int, N: int, side: float, lox: float, loy: f
                 q = (aa * nyc + bb) * nzc + cc
                 for t in range(counts[q], counts[q + 1]):
                     j = base + order[t]
-                    if j == i:
-                        continue
                     dx = S[0, j] - S[0, i]
                     dy = S[1, j] - S[1, i]
                     dz = S[2, j] - S[2, i]
-                    if math.sqrt(dx * dx + dy * dy + dz * dz) <= cutoff + reach[j]:
-                        if write:
-                            out[n_here] = j
-                        n_here += 1
+                    keep = j != i and math.sqrt(dx * dx + dy * dy + dz * dz) <= cutoff + reach[j]
+                    if at + n_here < end:
+                        out[at + n_here] = j
+                    n_here += 1 if keep else 0
     return n_here
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.ndarray,
-                cand_count: np.ndarray, cand_buf: np.ndarray, offset: int,
+                cand_count: np.ndarray, cand_buf: np.ndarray, offset: int, room: int,
                 reach: np.ndarray, orig: np.ndarray) -> int:
     """Candidates of every UAV of the run at ``base``: the UAVs ``j`` with
     ``|P_j - P_i| <= cutoff + reach[j]`` (``reach``: the perceived-offset bound of ``j``),
     found in the 27 cells around ``i`` of a grid of side ``cutoff + max(reach)``, sorted by
-    ascending ``orig`` (the UAVs' indices in the batch), written from ``cand_buf[offset]``
-    on. Returns the end offset, or ``-needed`` when ``cand_buf`` is too small."""
+    ascending ``orig`` (the UAVs' indices in the batch).
+
+    One pass, in parallel over parts of :data:`CHUNK` UAVs: part ``p`` writes its UAVs' lists
+    one after another from ``cand_buf[offset + p * room]`` on (``cand_start``, ``cand_count``
+    say where each list is; the room a part leaves unused stays unused). Returns the largest
+    room a part needed: more than ``room`` means the lists are incomplete (the caller
+    enlarges ``cand_buf`` and repeats)."""
     side = cutoff + np.max(reach[base:base + N])
     lox = np.min(S[0, base:base + N])
     loy = np.min(S[1, base:base + N])
@@ -442,30 +513,55 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
     for u in range(N):  # ascending u within each cell
         order[fill[cell_of[u]]] = u
         fill[cell_of[u]] += 1
-    for u in prange(N):  # pass 1: how many candidates
-        cand_count[base + u] = _grid_scan(S, base, N, side, lox, loy, loz, nxc, nyc, nzc,
-                                          counts, order, cell_of, base + u, cutoff, reach,
-                                          cand_buf, False)
-    total = offset
-    for u in range(N):
-        cand_start[base + u] = total
-        total += cand_count[base + u]
-    if total > cand_buf.shape[0]:
-        return -total
-    for u in prange(N):  # pass 2: write, then sort by ascending orig (insertion sort)
-        lo_u = cand_start[base + u]
-        n_u = cand_count[base + u]
-        seg = cand_buf[lo_u:lo_u + n_u]
-        _grid_scan(S, base, N, side, lox, loy, loz, nxc, nyc, nzc, counts, order, cell_of,
-                   base + u, cutoff, reach, seg, True)
-        for x in range(1, n_u):
-            v = seg[x]
-            y = x - 1
-            while y >= 0 and orig[seg[y]] > orig[v]:
-                seg[y + 1] = seg[y]
-                y -= 1
-            seg[y + 1] = v
-    return total
+    parts = (N + CHUNK - 1) // CHUNK
+    needed = np.zeros(parts, dtype=np.int64)
+    for p in prange(parts):
+        start = offset + p * room
+        at, end = start, start + room
+        for u in range(p * CHUNK, min(N, (p + 1) * CHUNK)):
+            i = base + u
+            n_u = _grid_scan(S, base, N, nxc, nyc, nzc, counts, order, cell_of, i, cutoff,
+                             reach, cand_buf, at, end)
+            cand_start[i] = at
+            cand_count[i] = n_u
+            if at + n_u <= end:  # ascending orig (insertion sort)
+                for x in range(at + 1, at + n_u):
+                    v = cand_buf[x]
+                    y = x - 1
+                    while y >= at and orig[cand_buf[y]] > orig[v]:
+                        cand_buf[y + 1] = cand_buf[y]
+                        y -= 1
+                    cand_buf[y + 1] = v
+            at += n_u
+        needed[p] = at - start
+    return np.max(needed)
+
+
+@njit(cache=True, error_model="numpy")
+def cell_order(S: np.ndarray, B: int, N: int, side: float) -> np.ndarray:
+    """The positions of the ``B`` runs of ``N`` UAVs (state ``S[5, B * N]``) sorted by the cell
+    of a grid of side ``side`` that each is in (row-major over x, y, z from the run's lowest
+    corner; ascending position within a cell): a counting sort, linear in ``N`` and the
+    cells. ``perm[p]`` is the position that goes to position ``p``."""
+    perm = np.empty(B * N, dtype=np.int64)
+    key = np.empty(N, dtype=np.int64)
+    for b in range(B):
+        base = b * N
+        lo = [np.min(S[c, base:base + N]) for c in range(3)]
+        width = [int((np.max(S[c, base:base + N]) - lo[c]) / side) + 1 for c in range(3)]
+        counts = np.zeros(width[0] * width[1] * width[2] + 1, dtype=np.int64)
+        for u in range(N):
+            cx = min(int((S[0, base + u] - lo[0]) / side), width[0] - 1)
+            cy = min(int((S[1, base + u] - lo[1]) / side), width[1] - 1)
+            cz = min(int((S[2, base + u] - lo[2]) / side), width[2] - 1)
+            key[u] = (cx * width[1] + cy) * width[2] + cz
+            counts[key[u] + 1] += 1
+        for q in range(counts.shape[0] - 1):
+            counts[q + 1] += counts[q]
+        for u in range(N):
+            perm[base + counts[key[u]]] = base + u
+            counts[key[u]] += 1
+    return perm
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -549,8 +645,11 @@ def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise
         if not engaged[i]:
             psi_ref[i] = S[3, i]
             theta_ref[i] = S[4, i]
-        n0, n1, n2 = noise[k, 0, i], noise[k, 1, i], noise[k, 2, i]
-        reach[i] = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+        if noise.shape[2] > 0:  # else no noise: none is read
+            n0, n1, n2 = noise[k, 0, i], noise[k, 1, i], noise[k, 2, i]
+            reach[i] = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+        else:
+            reach[i] = 0.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -561,6 +660,7 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
     records ``nbr`` (:data:`RECORD`) that the others sense, of ``lo_i .. hi_i - 1``."""
     h = dt if stage == 3 else 0.5 * dt
     n = hi_i - lo_i
+    noisy = noise.shape[2] > 0
     for c in range(5):  # over row views (unit stride from 0: the loops run in SIMD lanes)
         y_row = Y[c, lo_i:hi_i]
         s_row = S[c, lo_i:hi_i]
@@ -576,12 +676,26 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
     if evaluate:  # perceived positions move with the stage state
         for i in range(lo_i, hi_i):
             for c in range(3):
-                nbr[i, c] = Y[c, i] + noise[k, c, i]
+                nbr[i, c] = Y[c, i] + (noise[k, c, i] if noisy else 0.0)
             nbr[i, 3] = trig[0, i]
             nbr[i, 4] = trig[1, i]
             nbr[i, 5] = Y[4, i]
             nbr[i, 6] = Y[3, i]
             nbr[i, 7] = group[i]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _scores(lo_i: int, hi_i: int, k: int, N: int, keys, orig, cand_start, cand_count,
+            cand_buf, scores) -> None:
+    """The following rule's random draw (:func:`_score`) of every candidate of
+    ``lo_i .. hi_i - 1`` at step ``k``, at the candidate's place in ``cand_buf``: drawn once
+    per step, read by the four rule evaluations."""
+    for i in range(lo_i, hi_i):
+        key = keys[k, orig[i]]
+        base = (i // N) * N
+        lo = cand_start[i]
+        for c in range(cand_count[i]):
+            scores[lo + c] = _score(key, np.uint64(orig[cand_buf[lo + c]] - base))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -605,18 +719,19 @@ def _scalars(prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.n
 def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                  evaluate: bool, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                  trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
-                 w_alien, used, turn, eta, alien_now, K) -> None:
+                 w_alien, used, turn, eta, alien_now, K, scores) -> None:
     """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
     V = prm[0]
     prm_t, iprm_t, nom_t, alien_t, used_t = _scalars(prm, iprm, w_nom, w_alien, used)
+    lanes = lane_buffer()  # the rules' arc tangents, asked and answered per UAV
     for i in range(lo_i, hi_i):
         if evaluate:
             base = (i // N) * N
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
-            eh, ev, al = uav_command(i, Y, nbr, base, orig, keys[k, i], home, psi_ref,
+            eh, ev, al = uav_command(i, Y, nbr, base, orig, keys[k, orig[i]], home, psi_ref,
                                      theta_ref, cand_buf, n_c, lo_c, prm_t, iprm_t,
-                                     nom_t, alien_t, used_t, turn)
+                                     nom_t, alien_t, used_t, turn, lanes, scores)
             eta[0, i] = eh
             eta[1, i] = ev
             if stage == 0:
@@ -640,10 +755,6 @@ def _update(lo_i: int, hi_i: int, dt: float, theta_max: float, S, K, engaged,
         engaged[i] = alien_now[i]
 
 
-#: UAVs per parallel chunk of the cell-list path.
-CHUNK = 256
-
-
 def _copy(fn, name: str):
     """A copy of the Python function ``fn`` under its own name (its own numba entry)."""
     copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__,
@@ -659,6 +770,7 @@ _prepare_chunk = _jit(_copy(_prepare.py_func, "_prepare_chunk"))
 _inputs_chunk = _jit(_copy(_stage_inputs.py_func, "_inputs_chunk"))
 _rates_chunk = _stage_rates
 _update_chunk = _jit(_copy(_update.py_func, "_update_chunk"))
+_scores_chunk = _jit(_copy(_scores.py_func, "_scores_chunk"))
 
 
 def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
@@ -667,8 +779,10 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
     needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats).
 
-    Every per-UAV array is in position order; ``orig`` maps positions to batch indices (the
-    contact keys and the random draw's labels are batch indices). Dense search: the runs are
+    Every per-UAV array is in position order, but for the following rule's keys
+    ``keys[k, orig[i]]`` (``(steps, M)`` in batch order); ``orig`` maps positions to batch
+    indices (the contact keys and the random draw's labels are batch indices). ``noise`` is
+    ``(steps, 3, M)``, or ``(steps, 3, 0)`` without noise. Dense search: the runs are
     independent, so each thread takes whole runs through every step of the interval (no
     barrier per stage). Cell list: per step the grid is built, then every stage runs over
     chunks of :data:`CHUNK` UAVs in parallel.
@@ -689,6 +803,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
     eta = np.empty((2, M))
     alien_now = np.zeros(M, dtype=np.bool_)
     trig = np.empty((4, M))
+    scores = np.empty(cand_buf.shape[0])  # the random draws of the candidates (cell list)
     if dense:
         for b in prange(B):
             lo_i, hi_i = b * N, (b + 1) * N
@@ -703,7 +818,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
                     _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, nbr, orig,
                                  home, keys, psi_ref, theta_ref, trig, cand_start,
                                  cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
-                                 eta, alien_now, K)
+                                 eta, alien_now, K, scores)
                 _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
         return 0
     chunks = (M + CHUNK - 1) // CHUNK
@@ -713,12 +828,13 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
             _prepare_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), k, S, psi_ref, theta_ref, engaged,
                      noise, reach)
         if k % reuse == 0:
-            offset = 0
+            parts = (N + CHUNK - 1) // CHUNK
+            room = cand_buf.shape[0] // (B * parts)  # of cand_buf per part of CHUNK UAVs
             for b in range(B):
-                offset = _build_grid(S, b * N, N, cutoff, cand_start, cand_count, cand_buf,
-                                     offset, reach, orig)
-                if offset < 0:
-                    return -offset
+                need = _build_grid(S, b * N, N, cutoff, cand_start, cand_count, cand_buf,
+                                   b * parts * room, room, reach, orig)
+                if need > room:
+                    return B * parts * need
         for b in range(B):  # minima and contacts, in parallel chunks of the run
             base = b * N
             parts = (N + CHUNK - 1) // CHUNK
@@ -751,6 +867,9 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
                 min_sep[b] = sep
             if between < min_between[b]:
                 min_between[b] = between
+        for q in prange(chunks):
+            _scores_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), k, N, keys, orig, cand_start,
+                          cand_count, cand_buf, scores)
         for stage in range(4):
             evaluate = stage == 0 or not sampled
             for q in prange(chunks):
@@ -760,7 +879,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
                 _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
                              evaluate, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                              trig, cand_start, cand_count, cand_buf, prm, iprm,
-                             w_nom, w_alien, used, turn, eta, alien_now, K)
+                             w_nom, w_alien, used, turn, eta, alien_now, K, scores)
         for q in prange(chunks):
             _update_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), dt, theta_max, S, K, engaged,
                     alien_now)
@@ -773,4 +892,4 @@ advance_parallel = njit(cache=True, parallel=True, error_model="numpy")(
 advance_serial = njit(cache=True, error_model="numpy")(_copy(_advance, "advance_serial"))
 
 __all__ = ["AVOIDANCE_CODES", "IPRM", "PRM", "SCHEME_CODES", "advance_parallel",
-           "advance_serial", "uav_command"]
+           "advance_serial", "cell_order", "uav_command"]

@@ -8,7 +8,9 @@ classic fdlibm (Sun, 1993) algorithm: reduction of ``|y/x|`` to one of five inte
 ``atan`` of the reduced argument by an odd polynomial of degree 23, the interval's constant
 added in two parts. Its error is below 1 ulp; it differs from libm's ``atan2`` by at most
 1 ulp (``tests/stability/test_kernel_math.py``), as NumPy's own SIMD ``arctan2`` already does
-in some cases, so the backends agree to rounding, not bit for bit.
+in some cases, so the backends agree to rounding, not bit for bit. The interval is selected,
+not branched to, so that the rule stage answers all the arc tangents of one UAV's rule
+evaluation at once in SIMD lanes (:func:`atan2_lanes` over :func:`lane_buffer`).
 
 :func:`sincos` is fdlibm's sine and cosine (FreeBSD's ``k_sin.c`` and ``k_cos.c`` after the
 medium-size Cody-Waite reduction of ``e_rem_pio2.c`` by pi/2 in three 33-bit parts), written
@@ -27,7 +29,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import carray, njit, types
+from numba.extending import intrinsic
 
 # fdlibm s_atan.c: atan(0.5), atan(1), atan(1.5), atan(inf) in two parts, and the polynomial.
 _HI0, _HI1, _HI2, _HI3 = (4.63647609000806093515e-01, 7.85398163397448278999e-01,
@@ -59,32 +63,37 @@ _ROUND = 6755399441055744.0  # 1.5 * 2**52: x + _ROUND - _ROUND rounds x to an i
 #: :func:`sincos` is accurate for ``|x| <= SINCOS_LIMIT`` (the multiple of pi/2 taken off has
 #: at most 20 bits, so that its products with the 33-bit parts of pi/2 are exact).
 SINCOS_LIMIT = 2.0**19 * 1.5707963267948966
+#: Columns of :func:`lane_buffer`: arc tangents answered together by :func:`atan2_lanes`
+#: (four SIMD vectors of four doubles).
+LANES = 16
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def atan_positive(x: float) -> float:
-    """``atan(x)`` for ``x >= 0`` (``inf`` included): fdlibm's ``atan``."""
-    if x < 0.4375:
-        hi = lo = -1.0
-    elif x < 0.6875:
-        hi, lo = _HI0, _LO0
-        x = (2.0 * x - 1.0) / (2.0 + x)
-    elif x < 1.1875:
-        hi, lo = _HI1, _LO1
-        x = (x - 1.0) / (x + 1.0)
-    elif x < 2.4375:
-        hi, lo = _HI2, _LO2
-        x = (x - 1.5) / (1.0 + 1.5 * x)
-    else:
-        hi, lo = _HI3, _LO3
-        x = -1.0 / x
-    z = x * x
+    """``atan(x)`` for ``x >= 0`` (``inf`` included): fdlibm's ``atan``, without branches.
+
+    fdlibm picks one of five reductions of ``x`` (``(2 x - 1) / (2 + x)``, ``(x - 1) / (x + 1)``,
+    ``(x - 1.5) / (1 + 1.5 x)``, ``-1 / x``, or none) and adds the interval's constant in two
+    parts; here the interval's constants are selected, not branched to, as
+    ``(a x - b) / (a + b x)`` (or ``-1 / x``), so that a loop over many arguments runs in SIMD
+    lanes. The operations on the selected constants are fdlibm's, and so is the result, bit for
+    bit (the first interval's ``x - x s`` is computed as ``0 - ((x s - 0) - x)``, the same
+    number; ``tests/stability/test_kernel_math.py`` holds it against fdlibm's branches).
+    """
+    q1 = x >= 0.4375
+    q2 = x >= 0.6875
+    q3 = x >= 1.1875
+    q4 = x >= 2.4375
+    hi = _HI3 if q4 else (_HI2 if q3 else (_HI1 if q2 else (_HI0 if q1 else 0.0)))
+    lo = _LO3 if q4 else (_LO2 if q3 else (_LO1 if q2 else (_LO0 if q1 else 0.0)))
+    a = 1.0 if q2 else (2.0 if q1 else 1.0)
+    b = 1.5 if q3 else (1.0 if q1 else 0.0)
+    r = (-1.0 if q4 else a * x - b) / (x if q4 else a + b * x)  # one division
+    z = r * r
     w = z * z
     s1 = z * (_A0 + w * (_A2 + w * (_A4 + w * (_A6 + w * (_A8 + w * _A10)))))
     s2 = w * (_A1 + w * (_A3 + w * (_A5 + w * (_A7 + w * _A9))))
-    if hi < 0.0:
-        return x - x * (s1 + s2)
-    return hi - ((x * (s1 + s2) - lo) - x)
+    return hi - ((r * (s1 + s2) - lo) - r)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -96,16 +105,61 @@ def atan(x: float) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def atan2(y: float, x: float) -> float:
-    """``atan2(y, x)`` in ``[-pi, pi]``, within 1 ulp of ``math.atan2``; signed zeros, both
-    zero and non-finite arguments go to ``math.atan2``."""
+def atan2_finite(y: float, x: float) -> float:
+    """``atan2(y, x)`` for finite ``x`` and ``y`` (signed zeros included), without branches:
+    a loop of it runs in SIMD lanes (:func:`atan2_lanes`). At ``x = 0`` it divides by zero on
+    purpose (``y / 0 = inf`` reduces to pi/2, ``0 / 0`` is replaced): callers compile with
+    ``error_model="numpy"`` (IEEE division), as the kernel does."""
     ax, ay = abs(x), abs(y)
-    if (ay == 0.0 and ax == 0.0) or not (ax < math.inf and ay < math.inf):
+    z = atan_positive(ay / ax)  # ay / 0 = inf: pi / 2; 0 / 0 is replaced below
+    z = _PI - (z - _PI_LO) if x < 0.0 else z
+    zero = _PI if math.copysign(1.0, x) < 0.0 else 0.0  # atan2(+-0, +-0)
+    return math.copysign(zero if (ay == 0.0 and ax == 0.0) else z, y)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def atan2(y: float, x: float) -> float:
+    """``atan2(y, x)`` in ``[-pi, pi]``, within 1 ulp of ``math.atan2``; non-finite arguments
+    and ``x = 0`` (where the result is exact) go to ``math.atan2``, so that no caller divides
+    by zero, whatever its error model."""
+    if not (0.0 < abs(x) < math.inf and abs(y) < math.inf):
         return math.atan2(y, x)
-    z = atan_positive(ay / ax) if ax > 0.0 else 0.5 * _PI
-    if x < 0.0:
-        z = _PI - (z - _PI_LO)
-    return math.copysign(z, y)
+    return atan2_finite(y, x)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def atan2_lanes(lanes: np.ndarray) -> None:
+    """``lanes[2, t] = atan2(lanes[0, t], lanes[1, t])`` over the columns of ``lanes`` (the
+    first loop runs in SIMD lanes); non-finite arguments are redone with libm."""
+    for t in range(lanes.shape[1]):
+        lanes[2, t] = atan2_finite(lanes[0, t], lanes[1, t])
+    for t in range(lanes.shape[1]):
+        if not (abs(lanes[1, t]) < math.inf and abs(lanes[0, t]) < math.inf):
+            lanes[2, t] = math.atan2(lanes[0, t], lanes[1, t])
+
+
+@intrinsic
+def _stack_lanes(typingctx):
+    """A pointer to ``3 * LANES`` doubles on the stack of the calling function (its entry
+    block: one buffer per call, not per loop iteration)."""
+    def codegen(context, builder, signature, args):
+        with builder.goto_entry_block():
+            buffer = builder.alloca(ir.ArrayType(ir.DoubleType(), 3 * LANES))
+        buffer.align = 64
+        return builder.bitcast(buffer, ir.DoubleType().as_pointer())
+    return types.CPointer(types.float64)(), codegen
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def lane_buffer() -> np.ndarray:
+    """The ``(3, LANES)`` buffer of :func:`atan2_lanes`, on the caller's stack.
+
+    An array the caller allocated (``np.empty``) costs an allocation per call, and one passed
+    in as an argument may, for all the compiler knows, share memory with every other array
+    argument, so that each store to it forces the others' values to be read again; this one
+    is neither (the kernel's rule stage: 1.13x on the N = 1e4 swarm, 1.02x on the batch,
+    against 1.03x and 0.88x with ``np.empty``)."""
+    return carray(_stack_lanes(), (3, LANES))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -186,4 +240,5 @@ def hypot(x: float, y: float) -> float:
     return math.sqrt(x * x + y * y)
 
 
-__all__ = ["SINCOS_LIMIT", "atan", "atan2", "atan_positive", "hypot", "sincos", "sincos_rows"]
+__all__ = ["LANES", "SINCOS_LIMIT", "atan", "atan2", "atan2_finite", "atan2_lanes",
+           "atan_positive", "hypot", "lane_buffer", "sincos", "sincos_rows"]

@@ -190,6 +190,27 @@ def test_cell_order_changes_no_number(monkeypatch, sigma):
     assert_same_runs(sorted_run, simulate(sc, seeds=[4, 5], backend="numpy"))
 
 
+def test_cell_order_is_the_stable_sort_by_cell(rng):
+    """The backend's counting sort against NumPy's stable argsort of the same cell keys, run
+    by run (three runs of 500 UAVs over a few hundred cells, one run flat in z)."""
+    from swarmstab.stability import kernel
+
+    B, N, side = 3, 500, 70.0
+    S = np.zeros((5, B * N))
+    S[:3] = rng.uniform(-400, 400, (3, B * N))
+    S[2, :N] = 5.0  # one cell high
+    perm = kernel.cell_order(S, B, N, side)
+    for b in range(B):
+        P = S[:3, b * N:(b + 1) * N]
+        lo = P.min(axis=1, keepdims=True)
+        width = ((P.max(axis=1) - lo[:, 0]) / side).astype(np.int64) + 1  # truncation, as int()
+        cell = np.minimum(((P - lo) / side).astype(np.int64), width[:, None] - 1)
+        key = (cell[0] * width[1] + cell[1]) * width[2] + cell[2]
+        want = np.argsort(key, kind="stable") + b * N
+        assert np.array_equal(perm[b * N:(b + 1) * N], want)
+    assert len(np.unique(perm)) == B * N
+
+
 def test_generated_kinematics_module_is_current():
     from pathlib import Path
 

@@ -1,4 +1,5 @@
-"""The kernel's own arc tangents and planar norm against libm (``math``) and exact values."""
+"""The kernel's own arc tangents and planar norm against libm (``math``), fdlibm's branches and
+exact values."""
 
 from __future__ import annotations
 
@@ -84,6 +85,71 @@ def test_atan_within_one_ulp_of_libm(rng):
     want = np.array([math.atan(v) for v in x])
     assert _ulps(out, want).max() <= 1.0
     assert math.copysign(1, out[-3]) == -1.0  # atan(-0) = -0
+
+
+def _fdlibm_atan_positive(x: float) -> float:
+    """fdlibm's ``s_atan.c`` for ``x >= 0``, with its branches, in Python's doubles (the same
+    operations, each rounded once): the reference of the kernel's branch-free selection."""
+    k = kernel_math
+    if x < 0.4375:
+        hi = None
+    elif x < 0.6875:
+        hi, lo, x = k._HI0, k._LO0, (2.0 * x - 1.0) / (2.0 + x)
+    elif x < 1.1875:
+        hi, lo, x = k._HI1, k._LO1, (x - 1.0) / (x + 1.0)
+    elif x < 2.4375:
+        hi, lo, x = k._HI2, k._LO2, (x - 1.5) / (1.0 + 1.5 * x)
+    else:
+        hi, lo, x = k._HI3, k._LO3, -1.0 / x
+    z = x * x
+    w = z * z
+    s1 = z * (k._A0 + w * (k._A2 + w * (k._A4 + w * (k._A6 + w * (k._A8 + w * k._A10)))))
+    s2 = w * (k._A1 + w * (k._A3 + w * (k._A5 + w * (k._A7 + w * k._A9))))
+    if hi is None:
+        return x - x * (s1 + s2)
+    return hi - ((x * (s1 + s2) - lo) - x)
+
+
+@njit(cache=False)
+def _atan_positive_all(x, out):
+    for i in range(x.size):
+        out[i] = kernel_math.atan_positive(x[i])
+
+
+def test_atan_positive_selects_what_fdlibm_branches_to_bit_for_bit(rng):
+    edges = np.array([0.4375, 0.6875, 1.1875, 2.4375])
+    x = np.concatenate([np.abs(_wide(rng, 50_000)), rng.uniform(0, 3, 50_000), edges,
+                        np.nextafter(edges, 0), np.nextafter(edges, 4), [0.0, 5e-324, math.inf]])
+    out = np.empty_like(x)
+    _atan_positive_all(x, out)
+    want = np.array([_fdlibm_atan_positive(float(v)) for v in x])
+    assert np.array_equal(out.view(np.int64), want.view(np.int64))
+
+
+@njit(cache=False, error_model="numpy")
+def _atan2_in_lanes(y, x, out):
+    lanes = kernel_math.lane_buffer()
+    for start in range(0, y.size, kernel_math.LANES):
+        for t in range(kernel_math.LANES):
+            lanes[0, t], lanes[1, t] = y[start + t], x[start + t]
+        kernel_math.atan2_lanes(lanes)
+        for t in range(kernel_math.LANES):
+            out[start + t] = lanes[2, t]
+
+
+def test_atan2_in_lanes_is_the_scalar_atan2_bit_for_bit(rng):
+    vals = [0.0, -0.0, 1.0, -1.0, 1e-300, math.inf, -math.inf, math.nan]
+    specials = np.array([(a, b) for a in vals for b in vals])
+    pairs = np.concatenate([np.column_stack([_wide(rng, 20_000), _wide(rng, 20_000)]),
+                            specials])
+    pairs = pairs[rng.permutation(len(pairs))]  # specials share the lanes with ordinary pairs
+    pairs = pairs[:len(pairs) // kernel_math.LANES * kernel_math.LANES]
+    y, x = np.ascontiguousarray(pairs[:, 0]), np.ascontiguousarray(pairs[:, 1])
+    out, want = np.empty_like(y), np.empty_like(y)
+    _atan2_in_lanes(y, x, out)
+    _atan2_all(y, x, want)
+    assert np.array_equal(out.view(np.int64), want.view(np.int64))
+    assert np.isnan(out).sum() == (np.isnan(y) | np.isnan(x)).sum() > 0
 
 
 def test_hypot_is_the_rounded_planar_norm(rng):

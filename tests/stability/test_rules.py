@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from swarmstab.derivations import avoidance as sym_avoidance
@@ -121,6 +123,11 @@ def test_wrap_endpoints():
 @settings(max_examples=150, deadline=None)
 @given(st.floats(-10, 10), st.floats(-500, 500), st.floats(-500, 500))
 def test_vectorised_turn_rule_matches_the_derivation_table(heading, dx, dy):
+    # The sectors' bounds are the odd multiples of pi/4; the float rule's are the doubles
+    # nearest them, so a heading that is such a double lies on a bound there and just beside
+    # it in exact arithmetic (hypothesis found fl(pi/4) itself): the readings may differ
+    # within an ulp of a bound, and only there.
+    assume(abs(math.remainder(heading - math.pi / 4, math.pi / 2)) > 1e-9)
     ours = turn_direction(np.array([heading]), np.array([[dx], [dy], [0.0]]),
                           np.zeros((3, 1)))[0]
     ref = sym_avoidance.turn_direction(sp.Float(heading, 30), dx, dy)
