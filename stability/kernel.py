@@ -411,7 +411,10 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
     if ali_on and ali_sum:
         lanes[0, _ALI_AZ], lanes[1, _ALI_AZ] = sin_s, cos_s
     atan2_lanes(lanes)
-    if w_av != 0.0:  # the avoidance turn (27)-(30); with weight 0 its term is 0
+    # the avoidance turn (27)-(30), worked out only where its weight is not zero: with weight 0
+    # its term W5 * 0 * angle is a zero of either sign, and +0 stands for it (a zero's sign
+    # could only show where every other term is zero too, and wrap(psi + 0) is +0 either way)
+    if w_av != 0.0:
         f1 = _turn_direction(pref, rx, ry, cx, cy, turn, iprm[14] == 1)
         f2 = 1.0 if rz >= cz else -1.0
         psi_av = _wrap(pref + f1 * PI / 2)
@@ -534,7 +537,7 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
                     cand_buf[y + 1] = v
             at += n_u
         needed[p] = at - start
-    return np.max(needed)
+    return int(np.max(needed))
 
 
 @njit(cache=True, error_model="numpy")
@@ -721,8 +724,8 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                  trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
                  w_alien, used, turn, eta, alien_now, K, scores) -> None:
     """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
-    V = prm[0]
     prm_t, iprm_t, nom_t, alien_t, used_t = _scalars(prm, iprm, w_nom, w_alien, used)
+    V = prm_t[0]
     lanes = lane_buffer()  # the rules' arc tangents, asked and answered per UAV
     for i in range(lo_i, hi_i):
         if evaluate:

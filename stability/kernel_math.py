@@ -159,7 +159,8 @@ def lane_buffer() -> np.ndarray:
     argument, so that each store to it forces the others' values to be read again; this one
     is neither (the kernel's rule stage: 1.13x on the N = 1e4 swarm, 1.02x on the batch,
     against 1.03x and 0.88x with ``np.empty``)."""
-    return carray(_stack_lanes(), (3, LANES))
+    # an intrinsic's typing context is numba's, given at compile time, not the caller's
+    return carray(_stack_lanes(), (3, LANES))  # type: ignore[call-arg]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
