@@ -95,7 +95,6 @@ class CompiledBackend:
         self.cand_buf = np.empty(1 if self.dense else 64 * self.M, dtype=np.int64)
         self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
         self.orig = np.arange(self.M, dtype=np.int64)  # batch index of the UAV at each position
-        self.orig_positions = np.arange(self.M, dtype=np.int64)  # the identity permutation
 
     @property
     def X(self) -> np.ndarray:
@@ -112,7 +111,7 @@ class CompiledBackend:
             return
         side = self.prm[kernel.PRM.index("rho")] + self.prm[kernel.PRM.index("skin")]
         perm = kernel.cell_order(self.S, self.B, self.N, side)
-        if np.array_equal(perm, self.orig_positions):
+        if np.array_equal(perm, np.arange(self.M)):
             return  # nothing moved to another cell
         for name in ("S", "home", "psi_ref", "theta_ref", "engaged", "group", "orig"):
             # take: for the (5, M) state 7x faster than fancy indexing and a contiguous copy

@@ -452,6 +452,38 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _cell_sort(S: np.ndarray, base: int, N: int,
+               side: float) -> tuple[int, int, int, np.ndarray, np.ndarray, np.ndarray]:
+    """The run at ``base`` on a grid of side ``side`` from its lowest corner: the cells per
+    axis, each UAV's cell (row-major over x, y, z), the cells' starts in ``order``
+    (``counts[q] .. counts[q + 1] - 1``) and ``order``, the UAVs (within the run) sorted by
+    cell, ascending within a cell: a counting sort, linear in ``N`` and the cells."""
+    lox = np.min(S[0, base:base + N])
+    loy = np.min(S[1, base:base + N])
+    loz = np.min(S[2, base:base + N])
+    nxc = int((np.max(S[0, base:base + N]) - lox) / side) + 1
+    nyc = int((np.max(S[1, base:base + N]) - loy) / side) + 1
+    nzc = int((np.max(S[2, base:base + N]) - loz) / side) + 1
+    cells = nxc * nyc * nzc
+    cell_of = np.empty(N, dtype=np.int64)
+    counts = np.zeros(cells + 1, dtype=np.int64)
+    for u in range(N):
+        a = min(int((S[0, base + u] - lox) / side), nxc - 1)
+        b = min(int((S[1, base + u] - loy) / side), nyc - 1)
+        c = min(int((S[2, base + u] - loz) / side), nzc - 1)
+        cell_of[u] = (a * nyc + b) * nzc + c
+        counts[cell_of[u] + 1] += 1
+    for q in range(cells):
+        counts[q + 1] += counts[q]
+    order = np.empty(N, dtype=np.int64)
+    fill = counts[:cells].copy()
+    for u in range(N):  # ascending u within each cell
+        order[fill[cell_of[u]]] = u
+        fill[cell_of[u]] += 1
+    return nxc, nyc, nzc, cell_of, counts, order
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _grid_scan(S: np.ndarray, base: int, N: int, nxc: int, nyc: int, nzc: int,
                counts: np.ndarray, order: np.ndarray, cell_of: np.ndarray, i: int,
                cutoff: float, reach: np.ndarray, out: np.ndarray, at: int, end: int) -> int:
@@ -493,29 +525,8 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
     say where each list is; the room a part leaves unused stays unused). Returns the largest
     room a part needed: more than ``room`` means the lists are incomplete (the caller
     enlarges ``cand_buf`` and repeats)."""
-    side = cutoff + np.max(reach[base:base + N])
-    lox = np.min(S[0, base:base + N])
-    loy = np.min(S[1, base:base + N])
-    loz = np.min(S[2, base:base + N])
-    nxc = int((np.max(S[0, base:base + N]) - lox) / side) + 1
-    nyc = int((np.max(S[1, base:base + N]) - loy) / side) + 1
-    nzc = int((np.max(S[2, base:base + N]) - loz) / side) + 1
-    cells = nxc * nyc * nzc
-    cell_of = np.empty(N, dtype=np.int64)
-    counts = np.zeros(cells + 1, dtype=np.int64)
-    for u in range(N):
-        a = min(int((S[0, base + u] - lox) / side), nxc - 1)
-        b = min(int((S[1, base + u] - loy) / side), nyc - 1)
-        c = min(int((S[2, base + u] - loz) / side), nzc - 1)
-        cell_of[u] = (a * nyc + b) * nzc + c
-        counts[cell_of[u] + 1] += 1
-    for q in range(cells):
-        counts[q + 1] += counts[q]
-    order = np.empty(N, dtype=np.int64)
-    fill = counts[:cells].copy()
-    for u in range(N):  # ascending u within each cell
-        order[fill[cell_of[u]]] = u
-        fill[cell_of[u]] += 1
+    nxc, nyc, nzc, cell_of, counts, order = _cell_sort(S, base, N,
+                                                       cutoff + np.max(reach[base:base + N]))
     parts = (N + CHUNK - 1) // CHUNK
     needed = np.zeros(parts, dtype=np.int64)
     for p in prange(parts):
@@ -543,27 +554,13 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
 @njit(cache=True, error_model="numpy")
 def cell_order(S: np.ndarray, B: int, N: int, side: float) -> np.ndarray:
     """The positions of the ``B`` runs of ``N`` UAVs (state ``S[5, B * N]``) sorted by the cell
-    of a grid of side ``side`` that each is in (row-major over x, y, z from the run's lowest
-    corner; ascending position within a cell): a counting sort, linear in ``N`` and the
-    cells. ``perm[p]`` is the position that goes to position ``p``."""
+    of a grid of side ``side`` that each is in (:func:`_cell_sort`, the cell list's order).
+    ``perm[p]`` is the position that goes to position ``p``."""
     perm = np.empty(B * N, dtype=np.int64)
-    key = np.empty(N, dtype=np.int64)
     for b in range(B):
-        base = b * N
-        lo = [np.min(S[c, base:base + N]) for c in range(3)]
-        width = [int((np.max(S[c, base:base + N]) - lo[c]) / side) + 1 for c in range(3)]
-        counts = np.zeros(width[0] * width[1] * width[2] + 1, dtype=np.int64)
+        order = _cell_sort(S, b * N, N, side)[5]
         for u in range(N):
-            cx = min(int((S[0, base + u] - lo[0]) / side), width[0] - 1)
-            cy = min(int((S[1, base + u] - lo[1]) / side), width[1] - 1)
-            cz = min(int((S[2, base + u] - lo[2]) / side), width[2] - 1)
-            key[u] = (cx * width[1] + cy) * width[2] + cz
-            counts[key[u] + 1] += 1
-        for q in range(counts.shape[0] - 1):
-            counts[q + 1] += counts[q]
-        for u in range(N):
-            perm[base + counts[key[u]]] = base + u
-            counts[key[u]] += 1
+            perm[b * N + u] = b * N + order[u]
     return perm
 
 
