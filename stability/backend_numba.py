@@ -2,9 +2,10 @@
 driver, with the same interface as :class:`~swarmstab.stability.backend_numpy.NumpyBackend`.
 
 The kernel runs the time loop between two recorded frames in one call. It writes the contacts
-of each step into a buffer sized for a few per UAV; a step with more (or a cell list larger than
-its buffer) makes the backend enlarge the buffer and repeat the interval from the saved state,
-so no contact is ever dropped.
+of each step into a buffer sized for a few per UAV, and the cell list's candidates into one of
+:attr:`CompiledBackend.cand_size` slots that it allocates in each call; a step with more
+contacts, or a cell list larger than its buffer, makes the backend ask for more and repeat the
+interval from the saved state, so no contact and no candidate is ever dropped.
 
 A swarm on the cell list is kept in cell order: before each call the UAVs of every run are
 sorted by the cell they are in (:meth:`CompiledBackend._reorder`), so that the neighbours a UAV
@@ -35,6 +36,11 @@ PARALLEL_MIN_UAVS = 500
 FIRST_CALL_SECONDS: dict[str, float] = {}
 
 
+#: Candidate slots per UAV that the cell list's buffer starts with (the bench's swarms, at
+#: about 12 neighbours within rho, need up to 16 in their most crowded part of
+#: :data:`~swarmstab.stability.kernel.CHUNK` UAVs); a list that does not fit makes the backend
+#: ask for 1.25 times the need and repeat the interval.
+CANDIDATES_PER_UAV = 24
 #: Steps a cell list serves without noise (its skin covers the motion of that many steps;
 #: with noise the list is rebuilt every step, as the perceived offsets change).
 CELL_LIST_REUSE = 5
@@ -92,7 +98,7 @@ class CompiledBackend:
         self.used = rules_in_use(scenario, self.w_nom, self.w_alien)
         self.turn = np.ascontiguousarray(turn_rows(scenario.turn_table), dtype=np.float64)
         self.cap = max(8, 4 * lay.n)
-        self.cand_buf = np.empty(1 if self.dense else 64 * self.M, dtype=np.int64)
+        self.cand_size = 1 if self.dense else CANDIDATES_PER_UAV * self.M
         self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
         self.orig = np.arange(self.M, dtype=np.int64)  # batch index of the UAV at each position
 
@@ -122,7 +128,7 @@ class CompiledBackend:
         args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group, self.orig,
                 self.home, noise, keys, self.prm, self.iprm, self.w_nom, self.w_alien,
                 self.used, self.turn, self.tracker.min_separation,
-                self.tracker.min_between, contacts, n_contacts, self.cand_buf)
+                self.tracker.min_between, contacts, n_contacts, self.cand_size)
         variant = "parallel" if self.fn is kernel.advance_parallel else "serial"
         if variant not in FIRST_CALL_SECONDS:
             start = time.perf_counter()
@@ -148,7 +154,7 @@ class CompiledBackend:
             if need == 0 and not overflow:
                 break
             if need > 0:
-                self.cand_buf = np.empty(2 * need, dtype=np.int64)
+                self.cand_size = need + need // 4
             if overflow:
                 self.cap = int(n_contacts.max())
             for a, b in zip((self.S, self.psi_ref, self.theta_ref, self.engaged,
@@ -161,4 +167,5 @@ class CompiledBackend:
             self.tracker.record_contacts(np.sort(contacts[:, k, :width][kept[:, k]]))
 
 
-__all__ = ["FIRST_CALL_SECONDS", "PARALLEL_MIN_UAVS", "CompiledBackend", "parameters"]
+__all__ = ["CANDIDATES_PER_UAV", "FIRST_CALL_SECONDS", "PARALLEL_MIN_UAVS", "CompiledBackend",
+           "parameters"]

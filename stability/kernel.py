@@ -495,19 +495,24 @@ def _grid_scan(S: np.ndarray, base: int, N: int, nxc: int, nyc: int, nzc: int,
     b = (q0 // nzc) % nyc
     a = q0 // (nzc * nyc)
     n_here = 0
+    b0, b1 = max(b - 1, 0), min(b + 2, nyc)
+    c0, c1 = max(c - 1, 0), min(c + 2, nzc)
+    whole = c0 == 0 and c1 == nzc  # the column's cells of every bb follow one another
     for aa in range(max(a - 1, 0), min(a + 2, nxc)):
-        for bb in range(max(b - 1, 0), min(b + 2, nyc)):
-            for cc in range(max(c - 1, 0), min(c + 2, nzc)):
-                q = (aa * nyc + bb) * nzc + cc
-                for t in range(counts[q], counts[q + 1]):
-                    j = base + order[t]
-                    dx = S[0, j] - S[0, i]
-                    dy = S[1, j] - S[1, i]
-                    dz = S[2, j] - S[2, i]
-                    keep = j != i and math.sqrt(dx * dx + dy * dy + dz * dz) <= cutoff + reach[j]
-                    if at + n_here < end:
-                        out[at + n_here] = j
-                    n_here += 1 if keep else 0
+        for bb in range(b0, b0 + 1 if whole else b1):
+            # the cells (aa, bb, c0 .. c1 - 1), and with ``whole`` those of bb .. b1 - 1 too,
+            # are consecutive in ``order``: one loop over them, in the same order
+            q_lo = (aa * nyc + bb) * nzc + c0
+            q_hi = (aa * nyc + (b1 - 1 if whole else bb)) * nzc + c1
+            for t in range(counts[q_lo], counts[q_hi]):
+                j = base + order[t]
+                dx = S[0, j] - S[0, i]
+                dy = S[1, j] - S[1, i]
+                dz = S[2, j] - S[2, i]
+                keep = j != i and math.sqrt(dx * dx + dy * dy + dz * dz) <= cutoff + reach[j]
+                if at + n_here < end:
+                    out[at + n_here] = j
+                n_here += 1 if keep else 0
     return n_here
 
 
@@ -523,8 +528,8 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
     One pass, in parallel over parts of :data:`CHUNK` UAVs: part ``p`` writes its UAVs' lists
     one after another from ``cand_buf[offset + p * room]`` on (``cand_start``, ``cand_count``
     say where each list is; the room a part leaves unused stays unused). Returns the largest
-    room a part needed: more than ``room`` means the lists are incomplete (the caller
-    enlarges ``cand_buf`` and repeats)."""
+    room a part needed: more than ``room`` means the lists are incomplete (the kernel
+    returns, and the backend repeats the interval with a larger buffer)."""
     nxc, nyc, nzc, cell_of, counts, order = _cell_sort(S, base, N,
                                                        cutoff + np.max(reach[base:base + N]))
     parts = (N + CHUNK - 1) // CHUNK
@@ -729,7 +734,11 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
             base = (i // N) * N
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
-            eh, ev, al = uav_command(i, Y, nbr, base, orig, keys[k, orig[i]], home, psi_ref,
+            # the key only where the draws are made here (dense): on the cell list the draws
+            # are read from ``scores``, and the key's row, read in cell order, is a cache miss
+            # per UAV and stage at N = 1e5 (1.06x-1.1x there)
+            key = keys[k, orig[i]] if dense else np.uint64(0)
+            eh, ev, al = uav_command(i, Y, nbr, base, orig, key, home, psi_ref,
                                      theta_ref, cand_buf, n_c, lo_c, prm_t, iprm_t,
                                      nom_t, alien_t, used_t, turn, lanes, scores)
             eta[0, i] = eh
@@ -775,9 +784,15 @@ _scores_chunk = _jit(_copy(_scores.py_func, "_scores_chunk"))
 
 def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
              w_nom, w_alien, used, turn, min_sep, min_between, contacts,
-             n_contacts, cand_buf):
+             n_contacts, cand_size):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
-    needed (``> 0``) when ``cand_buf`` was too small (the caller enlarges it and repeats).
+    needed (``> 0``) when ``cand_size`` slots were too few (the caller asks for more and
+    repeats).
+
+    The candidate buffer, like every work array, is allocated here, in each call (the cell
+    list is built anew at the first step of a call): memory that the allocator hands out again
+    from call to call, where a buffer kept by the caller is memory that each new backend
+    touches for the first time (at N = 1e5, in this machine's threads, up to 0.1 s for 20 MB).
 
     Every per-UAV array is in position order, but for the following rule's keys
     ``keys[k, orig[i]]`` (``(steps, M)`` in batch order); ``orig`` maps positions to batch
@@ -803,7 +818,8 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
     eta = np.empty((2, M))
     alien_now = np.zeros(M, dtype=np.bool_)
     trig = np.empty((4, M))
-    scores = np.empty(cand_buf.shape[0])  # the random draws of the candidates (cell list)
+    cand_buf = np.empty(cand_size, dtype=np.int64)  # the cell list's candidates
+    scores = np.empty(cand_size)  # their random draws at this step
     if dense:
         for b in prange(B):
             lo_i, hi_i = b * N, (b + 1) * N

@@ -134,7 +134,7 @@ def test_drawn_scenarios_agree(sc):
 
 def test_crowded_contacts_and_candidates_grow_their_buffers():
     """A hundred UAVs within 8 m: thousands of pairs in contact (the first buffer holds 4 a
-    UAV) and 99 candidates a UAV in the cell list (its first buffer holds 64): nothing is
+    UAV) and 99 candidates a UAV in the cell list (its first buffer holds 24): nothing is
     dropped."""
     sc = Scenario(name="crowd", dims=3, groups=(Group(name="A", size=100, spread=8.0,
                                                        min_spacing=0.0),),
@@ -209,6 +209,38 @@ def test_cell_order_is_the_stable_sort_by_cell(rng):
         want = np.argsort(key, kind="stable") + b * N
         assert np.array_equal(perm[b * N:(b + 1) * N], want)
     assert len(np.unique(perm)) == B * N
+
+
+@pytest.mark.parametrize("height", [5.0, 150.0, 260.0, 800.0])
+def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, height):
+    """The cell list's candidates of every UAV against all pairs: the UAVs ``j != i`` with
+    ``|P_j - P_i| <= cutoff + reach[j]``, in ascending batch index, for swarms one, two, three
+    and several cells high (the scan joins the cells of a column when it holds them all), on
+    positions held in a shuffled order."""
+    from numba import njit
+
+    from swarmstab.stability import kernel
+
+    @njit
+    def build(S, N, cutoff, start, count, buf, reach, orig):
+        room = buf.shape[0] // ((N + kernel.CHUNK - 1) // kernel.CHUNK)  # per part
+        return kernel._build_grid(S, 0, N, cutoff, start, count, buf, 0, room, reach, orig)
+
+    N, cutoff = 400, 90.0
+    S = np.zeros((5, N))
+    S[0], S[1] = rng.uniform(-500, 500, (2, N))
+    S[2] = rng.uniform(0.0, height, N)
+    reach = rng.uniform(0.0, 10.0, N)
+    orig = rng.permutation(N).astype(np.int64)  # the batch index at each position
+    start, count = np.zeros(N, np.int64), np.zeros(N, np.int64)
+    buf = np.empty(N * N, np.int64)
+    parts = (N + kernel.CHUNK - 1) // kernel.CHUNK
+    assert build(S, N, cutoff, start, count, buf, reach, orig) <= buf.shape[0] // parts
+    d = np.linalg.norm(S[:3, :, None] - S[:3, None, :], axis=0)  # d[i, j]
+    for i in range(N):
+        near = np.flatnonzero((d[i] <= cutoff + reach) & (np.arange(N) != i))
+        want = near[np.argsort(orig[near])]
+        assert np.array_equal(buf[start[i]:start[i] + count[i]], want), i
 
 
 def test_generated_kinematics_module_is_current():
