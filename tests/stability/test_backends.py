@@ -222,8 +222,7 @@ def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, height):
     from swarmstab.stability import kernel
 
     @njit
-    def build(S, N, cutoff, start, count, buf, reach, orig):
-        room = buf.shape[0] // ((N + kernel.CHUNK - 1) // kernel.CHUNK)  # per part
+    def build(S, N, cutoff, start, count, buf, room, reach, orig):
         return kernel._build_grid(S, 0, N, cutoff, start, count, buf, 0, room, reach, orig)
 
     N, cutoff = 400, 90.0
@@ -234,8 +233,8 @@ def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, height):
     orig = rng.permutation(N).astype(np.int64)  # the batch index at each position
     start, count = np.zeros(N, np.int64), np.zeros(N, np.int64)
     buf = np.empty(N * N, np.int64)
-    parts = (N + kernel.CHUNK - 1) // kernel.CHUNK
-    assert build(S, N, cutoff, start, count, buf, reach, orig) <= buf.shape[0] // parts
+    room = buf.shape[0] // ((N + kernel.CHUNK - 1) // kernel.CHUNK)  # per part of CHUNK UAVs
+    assert build(S, N, cutoff, start, count, buf, room, reach, orig) <= room  # all lists fit
     d = np.linalg.norm(S[:3, :, None] - S[:3, None, :], axis=0)  # d[i, j]
     for i in range(N):
         near = np.flatnonzero((d[i] <= cutoff + reach) & (np.arange(N) != i))
