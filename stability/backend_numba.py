@@ -22,6 +22,7 @@ import time
 
 import numpy as np
 
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.stability import kernel
 from swarmstab.stability.avoidance import turn_rows
 from swarmstab.stability.metrics import CollisionTracker
@@ -150,6 +151,10 @@ class CompiledBackend:
             contacts = np.empty((self.B, n, self.cap), dtype=np.int64)  # read below n_contacts
             n_contacts = np.zeros((self.B, n), dtype=np.int64)
             need = self._call(eps, keys, contacts, n_contacts)
+            if need == kernel.NOT_FINITE:
+                raise CheckFailedError(
+                    f"compiled backend: a UAV's position is not finite within steps {step0} to "
+                    f"{step0 + n} of scenario {self.sc.name!r}; the cell list cannot place it")
             overflow = int(n_contacts.max(initial=0)) > self.cap
             if need == 0 and not overflow:
                 break

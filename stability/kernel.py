@@ -57,6 +57,12 @@ SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
 COINCIDENT = 1e-9
 #: UAVs per parallel chunk of the cell-list path.
 CHUNK = 256
+#: The cell list's grid has at most this many cells a UAV, plus :data:`CELLS_EXTRA`
+#: (:func:`_cell_sort`; the bench's swarms have a quarter of a cell a UAV).
+CELLS_PER_UAV = 8
+CELLS_EXTRA = 4096
+#: What the kernel returns when a position is not finite (the cell list cannot place it).
+NOT_FINITE = -1
 #: The arc tangents a rule evaluation asks for, one slot of ``lanes`` each (:func:`uav_command`):
 #: azimuth and elevation of cohesion (12)-(13), of following (14)-(19) the azimuth and both
 #: neighbours' elevations, azimuth and elevation of homing (20)-(21) and of dispersion
@@ -178,6 +184,51 @@ def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _offset(nbr: np.ndarray, j: int, px: float, py: float,
+            pz: float) -> tuple[float, float, float]:
+    """The offset of the record ``nbr[j]`` from ``(px, py, pz)``, zeros for ``j < 0``."""
+    if j < 0:
+        return 0.0, 0.0, 0.0
+    return nbr[j, 0] - px, nbr[j, 1] - py, nbr[j, 2] - pz
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _close_sums(i: int, nbr: np.ndarray, px: float, py: float, pz: float, gi: float,
+                rho: float, dmin: float, cand: np.ndarray, count: int, cand_lo: int,
+                dense: bool) -> tuple[float, float, float, float, float, float, float, float]:
+    """Dispersion's sums over the UAVs of the group closer than ``dmin`` (22)-(23), (31): the
+    offsets and their count, the inverse-square weighted offsets and the weights, over the
+    candidates of :func:`uav_command` in its order (the same numbers as its first pass would
+    add). A second pass, taken only where the first pass's close sums are not the ones needed
+    (ICA's second distance d2, or the inverse-square distance weighting): carrying those sums
+    through the first pass besides costs every rule evaluation registers (1.03x without them
+    on the N = 1e4 swarm)."""
+    qx = qy = qz = close_n = 0.0
+    wx = wy = wz = w_n = 0.0
+    for c in range(count):
+        j = cand_lo + c if dense else cand[cand_lo + c]
+        if j == i or nbr[j, 7] != gi:
+            continue
+        dx = nbr[j, 0] - px
+        dy = nbr[j, 1] - py
+        dz = nbr[j, 2] - pz
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if d > rho or not d < dmin:
+            continue
+        qx += dx
+        qy += dy
+        qz += dz
+        close_n += 1.0
+        if d > COINCIDENT:
+            w = 1.0 / (d * d)
+            wx += w * dx
+            wy += w * dy
+            wz += w * dz
+            w_n += w
+    return qx, qy, qz, close_n, wx, wy, wz, w_n
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndarray,
                 key: np.uint64,
                 home: np.ndarray, psi_ref: np.ndarray, theta_ref: np.ndarray,
@@ -214,27 +265,20 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
     gi = nbr[i, 7]
     dense = n_cand < 0
     count = -n_cand if dense else n_cand
-    # one pass over the candidates within rho: own-group and alien sums, the close sums for
-    # both dispersion distances ICA can choose (31), nearest and random neighbour, alignment
+    # one pass over the candidates within rho: own-group and alien sums, the close sums at the
+    # first dispersion distance (d_min, or ICA's d1 (31)), nearest and random neighbour (their
+    # positions only: the offsets are read again after the loop, the same numbers), alignment
     dmin_a = prm[6] if mode == 2 else prm[5]
-    dmin_b = prm[7] if mode == 2 else prm[5]
-    split = dmin_b != dmin_a  # else the second close sums are the first's
     ox = oy = oz = 0.0
     own_n = 0.0
     ax = ay = az = 0.0
     al_n = 0.0
     qax = qay = qaz = 0.0
     close_a = 0.0
-    qbx = qby = qbz = 0.0
-    close_b = 0.0
     best_d = np.inf
-    nx = ny = nz = 0.0
     best_s = np.inf
     best_j = rand_j = -1
-    rx_ = ry_ = rz_ = 0.0
     sin_s = cos_s = th_s = ps_s = 0.0
-    wax = way = waz = wa_n = 0.0  # inverse-square sums inside both dispersion distances
-    wbx = wby = wbz = wb_n = 0.0
     for c in range(count):
         j = cand_lo + c if dense else cand[cand_lo + c]
         if j == i:
@@ -260,36 +304,19 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
             qay += dy
             qaz += dz
             close_a += 1.0
-            if disp == 2 and d > COINCIDENT:
-                w = 1.0 / (d * d)
-                wax += w * dx
-                way += w * dy
-                waz += w * dz
-                wa_n += w
-        if split and d < dmin_b:
-            qbx += dx
-            qby += dy
-            qbz += dz
-            close_b += 1.0
-            if disp == 2 and d > COINCIDENT:
-                w = 1.0 / (d * d)
-                wbx += w * dx
-                wby += w * dy
-                wbz += w * dz
-                wb_n += w
         if d < best_d:
             best_d = d
             best_j = j
-            nx, ny, nz = dx, dy, dz
         sc = _score(key, np.uint64(orig[j] - base)) if dense else scores[cand_lo + c]
         if sc < best_s:
             best_s = sc
             rand_j = j
-            rx_, ry_, rz_ = dx, dy, dz
         sin_s += nbr[j, 4]
         cos_s += nbr[j, 3]
         th_s += nbr[j, 5]
         ps_s += nbr[j, 6]
+    nx, ny, nz = _offset(nbr, best_j, px, py, pz)
+    rx_, ry_, rz_ = _offset(nbr, rand_j, px, py, pz)
     if al_n > 0:
         ax, ay, az = ax / al_n, ay / al_n, az / al_n
     mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
@@ -314,14 +341,15 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
         if boost:
             w_av = 0.0
     near = mode == 2 and alien and adist <= rho_exp  # ICA: d1 inside rho_exp, else d2
-    if near or mode != 2 or not split:
+    dmin_now = dmin_a if (near or mode != 2) else prm[7]
+    if disp != 2 and dmin_now == dmin_a:  # the first pass's close sums
         qx, qy, qz, close_n = qax, qay, qaz, close_a
-        wx, wy, wz, w_n = wax, way, waz, wa_n
-        dmin_now = dmin_a
-    else:
-        qx, qy, qz, close_n = qbx, qby, qbz, close_b
-        wx, wy, wz, w_n = wbx, wby, wbz, wb_n
-        dmin_now = dmin_b
+        wx = wy = wz = w_n = 0.0
+    elif best_d < dmin_now:  # a second pass: the close sums at d2, the inverse-square sums
+        qx, qy, qz, close_n, wx, wy, wz, w_n = _close_sums(i, nbr, px, py, pz, gi, rho, dmin_now,
+                                                           cand, count, cand_lo, dense)
+    else:  # no UAV of the group closer than dmin_now
+        qx = qy = qz = close_n = wx = wy = wz = w_n = 0.0
     if mode == 0:
         w_av = 0.0
         alien = False
@@ -454,16 +482,38 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
 @njit(cache=True, inline="always", error_model="numpy")
 def _cell_sort(S: np.ndarray, base: int, N: int,
                side: float) -> tuple[int, int, int, np.ndarray, np.ndarray, np.ndarray]:
-    """The run at ``base`` on a grid of side ``side`` from its lowest corner: the cells per
-    axis, each UAV's cell (row-major over x, y, z), the cells' starts in ``order``
+    """The run at ``base`` on a grid of side at least ``side`` from its lowest corner: the
+    cells per axis, each UAV's cell (row-major over x, y, z), the cells' starts in ``order``
     (``counts[q] .. counts[q + 1] - 1``) and ``order``, the UAVs (within the run) sorted by
-    cell, ascending within a cell: a counting sort, linear in ``N`` and the cells."""
-    lox = np.min(S[0, base:base + N])
-    loy = np.min(S[1, base:base + N])
-    loz = np.min(S[2, base:base + N])
-    nxc = int((np.max(S[0, base:base + N]) - lox) / side) + 1
-    nyc = int((np.max(S[1, base:base + N]) - loy) / side) + 1
-    nzc = int((np.max(S[2, base:base + N]) - loz) / side) + 1
+    cell, ascending within a cell: a counting sort, linear in ``N`` and the cells.
+
+    The side is doubled until the grid has no more than about ``CELLS_PER_UAV * N +
+    CELLS_EXTRA`` cells: a run spread far apart (groups 1e6 m apart in 3D at a side of 300 m
+    would need 4e10 cells, 320 GB of counts) gets larger cells, and so more UAVs to look at
+    per cell, but the same candidates (a grid of any side not below ``side`` has every UAV
+    within ``side`` of a UAV in the 27 cells around it). A position that is not finite gives
+    ``nxc = -1`` and nothing else (its cell would be meaningless): the callers report it."""
+    # the extent in a plain loop: in a parallel kernel np.min and np.max become reductions
+    # that skip NaN
+    lox = loy = loz = math.inf
+    hix = hiy = hiz = -math.inf
+    finite = True
+    for u in range(N):
+        x, y, z = S[0, base + u], S[1, base + u], S[2, base + u]
+        finite = finite and abs(x) < math.inf and abs(y) < math.inf and abs(z) < math.inf
+        lox, hix = min(lox, x), max(hix, x)
+        loy, hiy = min(loy, y), max(hiy, y)
+        loz, hiz = min(loz, z), max(hiz, z)
+    if not finite:
+        empty = np.zeros(0, dtype=np.int64)
+        return -1, 0, 0, empty, empty, empty
+    ex, ey, ez = hix - lox, hiy - loy, hiz - loz
+    cap = CELLS_PER_UAV * N + CELLS_EXTRA
+    while ((ex // side + 1.0) * (ey // side + 1.0) * (ez // side + 1.0)) > cap:
+        side *= 2.0
+    nxc = int(ex / side) + 1
+    nyc = int(ey / side) + 1
+    nzc = int(ez / side) + 1
     cells = nxc * nyc * nzc
     cell_of = np.empty(N, dtype=np.int64)
     counts = np.zeros(cells + 1, dtype=np.int64)
@@ -529,9 +579,12 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
     one after another from ``cand_buf[offset + p * room]`` on (``cand_start``, ``cand_count``
     say where each list is; the room a part leaves unused stays unused). Returns the largest
     room a part needed: more than ``room`` means the lists are incomplete (the kernel
-    returns, and the backend repeats the interval with a larger buffer)."""
+    returns, and the backend repeats the interval with a larger buffer), :data:`NOT_FINITE`
+    that a position is not finite."""
     nxc, nyc, nzc, cell_of, counts, order = _cell_sort(S, base, N,
                                                        cutoff + np.max(reach[base:base + N]))
+    if nxc < 0:
+        return NOT_FINITE
     parts = (N + CHUNK - 1) // CHUNK
     needed = np.zeros(parts, dtype=np.int64)
     for p in prange(parts):
@@ -560,12 +613,13 @@ def _build_grid(S: np.ndarray, base: int, N: int, cutoff: float, cand_start: np.
 def cell_order(S: np.ndarray, B: int, N: int, side: float) -> np.ndarray:
     """The positions of the ``B`` runs of ``N`` UAVs (state ``S[5, B * N]``) sorted by the cell
     of a grid of side ``side`` that each is in (:func:`_cell_sort`, the cell list's order).
-    ``perm[p]`` is the position that goes to position ``p``."""
+    ``perm[p]`` is the position that goes to position ``p``. A run with a position that is not
+    finite keeps its order (the kernel reports it)."""
     perm = np.empty(B * N, dtype=np.int64)
     for b in range(B):
-        order = _cell_sort(S, b * N, N, side)[5]
+        nxc, _, _, _, _, order = _cell_sort(S, b * N, N, side)
         for u in range(N):
-            perm[b * N + u] = b * N + order[u]
+            perm[b * N + u] = b * N + (order[u] if nxc >= 0 else u)
     return perm
 
 
@@ -787,7 +841,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
              n_contacts, cand_size):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
     needed (``> 0``) when ``cand_size`` slots were too few (the caller asks for more and
-    repeats).
+    repeats), or :data:`NOT_FINITE` when the cell list met a position that is not finite.
 
     The candidate buffer, like every work array, is allocated here, in each call (the cell
     list is built anew at the first step of a call): memory that the allocator hands out again
@@ -849,6 +903,8 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
             for b in range(B):
                 need = _build_grid(S, b * N, N, cutoff, cand_start, cand_count, cand_buf,
                                    b * parts * room, room, reach, orig)
+                if need == NOT_FINITE:
+                    return NOT_FINITE
                 if need > room:
                     return B * parts * need
         for b in range(B):  # minima and contacts, in parallel chunks of the run
@@ -907,5 +963,5 @@ advance_parallel = njit(cache=True, parallel=True, error_model="numpy")(
     _copy(_advance, "advance_parallel"))
 advance_serial = njit(cache=True, error_model="numpy")(_copy(_advance, "advance_serial"))
 
-__all__ = ["AVOIDANCE_CODES", "IPRM", "PRM", "SCHEME_CODES", "advance_parallel",
-           "advance_serial", "cell_order", "uav_command"]
+__all__ = ["AVOIDANCE_CODES", "CELLS_EXTRA", "CELLS_PER_UAV", "IPRM", "NOT_FINITE", "PRM",
+           "SCHEME_CODES", "advance_parallel", "advance_serial", "cell_order", "uav_command"]

@@ -17,8 +17,10 @@ from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
 from swarmstab.derivations import agent
-from swarmstab.derivations.errors import InputError
+from swarmstab.derivations.errors import CheckFailedError, InputError
 from swarmstab.stability import backends, compiled
+from swarmstab.stability.backends import make_backend
+from swarmstab.stability.metrics import CollisionTracker
 from swarmstab.stability.scenario import (
     ANGLE_MEANS,
     AVOIDANCE,
@@ -32,7 +34,8 @@ from swarmstab.stability.scenario import (
     Scenario,
     Weights,
 )
-from swarmstab.stability.simulate import simulate
+from swarmstab.stability.simulate import initial_states, simulate, step_draws
+from swarmstab.stability.swarm import layout_of
 
 pytestmark = pytest.mark.skipif(not backends.numba_available(), reason="numba does not import")
 RTOL = 1e-9
@@ -211,11 +214,13 @@ def test_cell_order_is_the_stable_sort_by_cell(rng):
     assert len(np.unique(perm)) == B * N
 
 
-@pytest.mark.parametrize("height", [5.0, 150.0, 260.0, 800.0])
-def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, height):
+@pytest.mark.parametrize("layout", ["5", "150", "260", "800", "far apart"])
+def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, layout):
     """The cell list's candidates of every UAV against all pairs: the UAVs ``j != i`` with
     ``|P_j - P_i| <= cutoff + reach[j]``, in ascending batch index, for swarms one, two, three
-    and several cells high (the scan joins the cells of a column when it holds them all), on
+    and several cells high (the scan joins the cells of a column when it holds them all), and
+    for four clusters 1e6 m apart in 3D, whose grid at the cutoff's side would have 1e12 cells
+    (the kernel takes larger cells: its grid stays within ``CELLS_PER_UAV`` a UAV), on
     positions held in a shuffled order."""
     from numba import njit
 
@@ -225,21 +230,55 @@ def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, height):
     def build(S, N, cutoff, start, count, buf, room, reach, orig):
         return kernel._build_grid(S, 0, N, cutoff, start, count, buf, 0, room, reach, orig)
 
+    @njit
+    def cells(S, N, side):
+        nxc, nyc, nzc = kernel._cell_sort(S, 0, N, side)[:3]
+        return nxc * nyc * nzc
+
     N, cutoff = 400, 90.0
     S = np.zeros((5, N))
     S[0], S[1] = rng.uniform(-500, 500, (2, N))
-    S[2] = rng.uniform(0.0, height, N)
+    if layout == "far apart":
+        S[2] = rng.uniform(-500, 500, N)
+        corners = np.array([[0, 0, 0], [1e6, 0, 0], [0, 1e6, 0], [0, 0, 1e6]], float)
+        S[:3] += corners[np.arange(N) % 4].T
+    else:
+        S[2] = rng.uniform(0.0, float(layout), N)
     reach = rng.uniform(0.0, 10.0, N)
     orig = rng.permutation(N).astype(np.int64)  # the batch index at each position
     start, count = np.zeros(N, np.int64), np.zeros(N, np.int64)
     buf = np.empty(N * N, np.int64)
     room = buf.shape[0] // ((N + kernel.CHUNK - 1) // kernel.CHUNK)  # per part of CHUNK UAVs
     assert build(S, N, cutoff, start, count, buf, room, reach, orig) <= room  # all lists fit
+    side = cutoff + reach.max()
+    uncapped = np.prod(np.floor(np.ptp(S[:3], axis=1) / side) + 1)
+    n_cells = cells(S, N, side)
+    assert n_cells <= 1.1 * (kernel.CELLS_PER_UAV * N + kernel.CELLS_EXTRA)
+    assert (n_cells < uncapped) == (layout == "far apart")
     d = np.linalg.norm(S[:3, :, None] - S[:3, None, :], axis=0)  # d[i, j]
     for i in range(N):
         near = np.flatnonzero((d[i] <= cutoff + reach) & (np.arange(N) != i))
         want = near[np.argsort(orig[near])]
         assert np.array_equal(buf[start[i]:start[i] + count[i]], want), i
+
+
+def test_a_position_that_is_not_finite_is_an_error_not_a_crash():
+    """A NaN or infinite position has no cell: the cell list's kernel returns a code (it would
+    otherwise index memory by a meaningless cell) and the backend raises. Real runs cannot get
+    there (the initial state is checked finite, the rates are bounded); this holds the guard."""
+    sc = replace(PRESETS["gca-3d"], groups=tuple(replace(g, size=300, spread=2000.0,
+                                                         min_spacing=5.0)
+                                                 for g in PRESETS["gca-3d"].groups))
+    lay = layout_of(sc)
+    X0 = initial_states(sc, [0], lay.n, None)
+    _, keys = step_draws(sc, [0], lay.n, 0, 5)
+    for bad in (np.nan, np.inf):
+        tracker = CollisionTracker(1, lay.n, sc.collision_radius, lay.group)
+        backend = make_backend("compiled", sc, X0, 1, tracker)
+        assert not backend.dense
+        backend.S[1, 17] = bad
+        with pytest.raises(CheckFailedError, match="not finite within steps 0 to 5"):
+            backend.advance(0, None, keys)
 
 
 def test_generated_kinematics_module_is_current():
