@@ -253,8 +253,15 @@ def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, layout):
     side = cutoff + reach.max()
     uncapped = np.prod(np.floor(np.ptp(S[:3], axis=1) / side) + 1)
     n_cells = cells(S, N, side)
-    assert n_cells <= 1.1 * (kernel.CELLS_PER_UAV * N + kernel.CELLS_EXTRA)
+    # the kernel doubles the side until (floor(extent / side) + 1) per axis multiply to at
+    # most the cap; its counts per axis (int(extent / side) + 1) are at most one more, so at
+    # most 2x the factor; and one doubling fewer would have left more than the cap, and a
+    # doubling divides each factor by at most 2
+    cap = kernel.CELLS_PER_UAV * N + kernel.CELLS_EXTRA
+    assert n_cells <= 8 * cap
     assert (n_cells < uncapped) == (layout == "far apart")
+    if layout == "far apart":
+        assert n_cells > cap / 8
     d = np.linalg.norm(S[:3, :, None] - S[:3, None, :], axis=0)  # d[i, j]
     for i in range(N):
         near = np.flatnonzero((d[i] <= cutoff + reach) & (np.arange(N) != i))
