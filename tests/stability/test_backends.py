@@ -220,8 +220,8 @@ def test_cell_list_candidates_are_every_uav_within_the_cutoff(rng, layout):
     ``|P_j - P_i| <= cutoff + reach[j]``, in ascending batch index, for swarms one, two, three
     and several cells high (the scan joins the cells of a column when it holds them all), and
     for four clusters 1e6 m apart in 3D, whose grid at the cutoff's side would have 1e12 cells
-    (the kernel takes larger cells: its grid stays within ``CELLS_PER_UAV`` a UAV), on
-    positions held in a shuffled order."""
+    (the kernel takes larger cells: its grid stays within a factor 8 of the cap
+    ``CELLS_PER_UAV * N + CELLS_EXTRA``, either way), on positions held in a shuffled order."""
     from numba import njit
 
     from swarmstab.stability import kernel
