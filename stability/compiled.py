@@ -147,9 +147,79 @@ def cohesion_loop(n: int, dims: int) -> tuple[ArrayFn, ArrayFn]:
     return _vector_fn(args, loop.rhs), _vector_fn(args, loop.jacobian)
 
 
+ENCOUNTER_HEADER = '''\
+"""The planar encounter's drift for the safety filter: GENERATED, do not edit.
+
+Written by ``swarmstab.stability.compiled.encounter_module_source()`` from the derived encounter
+(:func:`swarmstab.derivations.encounter.derive_encounter`, its nondimensional drift: the range
+rate and the LOS azimuth's rate, with the sines and cosines of the relative headings as inputs;
+``sympy.lambdify``, math module). The NumPy filter evaluates the same expressions through
+:func:`encounter_drift`; the tests check that this file is what the generator writes now.
+Regenerate with ``python -m swarmstab.stability.compiled``.
+"""
+
+from numba import njit
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+'''
+
+
+def _encounter_drift_exprs() -> tuple[tuple[sp.Symbol, ...], tuple[sp.Expr, sp.Expr]]:
+    """``(r, sin d1, cos d1, sin d2, cos d2, s) -> (r', psi')``: the derived drift of the
+    nondimensional encounter, the LOS rate being ``-(delta_psi_1')`` at zero turn."""
+    from swarmstab.derivations.encounter import derive_encounter, r, s
+    from swarmstab.derivations.symbols import dpsi1, dpsi2
+
+    enc = derive_encounter()
+    trig = sp.symbols("sin_d1 cos_d1 sin_d2 cos_d2", real=True)
+    swap = {sp.sin(dpsi1): trig[0], sp.cos(dpsi1): trig[1], sp.sin(dpsi2): trig[2],
+            sp.cos(dpsi2): trig[3]}
+    range_rate = enc.drift[0].subs(swap)
+    los_rate = (-enc.drift[1]).subs(swap)
+    if any(e.has(dpsi1) or e.has(dpsi2) for e in (range_rate, los_rate)):
+        raise CheckFailedError("the encounter's drift depends on the relative headings other "
+                               "than through their sines and cosines")
+    if sp.simplify(enc.drift[1] - enc.drift[2]) != 0:
+        raise CheckFailedError("the two relative headings do not share the LOS rate")
+    return (r, *trig, s), (range_rate, los_rate)
+
+
+@lru_cache(maxsize=1)
+def encounter_drift() -> Callable[..., tuple[np.ndarray, np.ndarray]]:
+    """``(r, sin d1, cos d1, sin d2, cos d2, s) -> (r', psi')`` of the derived nondimensional
+    encounter (:mod:`swarmstab.derivations.encounter`), vectorised over arrays."""
+    args, exprs = _encounter_drift_exprs()
+    return sp.lambdify(args, exprs, modules="numpy", cse=True)
+
+
+def encounter_jax() -> tuple[Callable[..., object], Callable[..., object]]:
+    """``(drift(state, s), control(state, s))`` of the derived nondimensional encounter for
+    JAX (the reachability solver): the 3-vector drift and the 3 x 2 control matrix."""
+    from swarmstab.derivations.encounter import STATE_ND, derive_encounter, s
+
+    enc = derive_encounter()
+    drift = sp.lambdify((STATE_ND, s), list(enc.drift), modules="jax", cse=True)
+    control = sp.lambdify((STATE_ND, s), enc.control.tolist(), modules="jax")
+    return drift, control
+
+
+def encounter_module_source() -> str:
+    """Source of :mod:`swarmstab.stability.kernel_encounter`: :func:`encounter_drift` as a
+    numba function ``encounter_drift(r, sin_d1, cos_d1, sin_d2, cos_d2, s) -> (r', psi')``."""
+    import inspect
+
+    args, exprs = _encounter_drift_exprs()
+    fn = sp.lambdify(args, exprs, modules="math", cse=True)
+    body = inspect.getsource(fn).replace("def _lambdifygenerated(", "def encounter_drift(")
+    return ENCOUNTER_HEADER + body
+
+
 if __name__ == "__main__":  # regenerate the kernel's kinematics module
     from pathlib import Path
 
-    target = Path(__file__).with_name("kernel_kinematics.py")
-    target.write_text(kinematics_module_source())
-    print(f"wrote {target}")
+    for name, source in (("kernel_kinematics.py", kinematics_module_source),
+                         ("kernel_encounter.py", encounter_module_source)):
+        target = Path(__file__).with_name(name)
+        target.write_text(source())
+        print(f"wrote {target}")
