@@ -74,6 +74,9 @@ class NumpyBackend:
             self._track(ctx.pairs.I, ctx.pairs.J, ctx.pairs.same)
             self.X = m.step(self.X, ctx)
             self.engaged = ctx.diagnostics["alien"]
+            if "override" in ctx.diagnostics:
+                self.tracker.record_overrides(
+                    np.bincount(m.run[ctx.diagnostics["override"]], minlength=m.B))
 
 
 __all__ = ["NumpyBackend"]

@@ -96,6 +96,12 @@ class CollisionTracker:
         self._current: np.ndarray = np.zeros(0, dtype=np.int64)
         self.min_separation = np.full(runs, np.inf)
         self.min_between = np.full(runs, np.inf)
+        #: per run, the UAV-steps at which the safety filter changed the rules' command
+        self.overrides = np.zeros(runs, dtype=np.int64)
+
+    def record_overrides(self, counts: np.ndarray) -> None:
+        """Add per-run counts of UAV-steps whose command the safety filter changed."""
+        self.overrides += np.asarray(counts, dtype=np.int64)
 
     def record_minima(self, min_sep: np.ndarray, min_between: np.ndarray) -> None:
         """Merge per-run minima of one or more steps."""

@@ -54,11 +54,14 @@ MODES = ("cooperative", "non-cooperative", "adversarial")
 #: ``hj_reachability``'s accuracy settings (``SolverSettings.with_accuracy``).
 ACCURACIES = ("low", "medium", "high", "very_high")
 DEFAULT_ACCURACY = "very_high"
-#: Nodes along each axis of the default (finest) grid.
+#: Nodes along each heading axis of the default (finest) grid.
 DEFAULT_GRID = 48
+#: Span of the range axis (turn radii) that gets as many nodes as a heading axis: the range
+#: spacing is the same in every mode, and a longer axis gets more nodes (:func:`range_nodes`).
+RANGE_UNIT = 1.4
 #: The coarsest grid must have at least this many range cells across the collision circle
 #: (its diameter ``2 r_c``).
-MIN_CELLS_ACROSS = 3.0
+MIN_CELLS_ACROSS = 2.5
 #: Spacing ratio of the three grids of the convergence study.
 REFINEMENT = 1.5
 #: Growth step of the tube (nondimensional time, ``V / eta_H_max``), its stopping tolerance
@@ -134,12 +137,21 @@ def range_bounds(r_c: float, s: float, mode: str) -> tuple[float, float]:
     """The range axis ``[r_c / 2, r_hi]`` (turn radii).
 
     ``r_hi`` is ``r_c`` plus a multiple of the closing speed ``1 + s``: a turn radius for
-    ``cooperative``, 1.3 for ``non-cooperative`` and 2 for ``adversarial`` (the tubes reach
-    about 0.6, 0.9 and 1.5 turn radii beyond ``r_c`` at ``s = 1``). A tube that comes closer
-    than :data:`EDGE_FRACTION` of the axis to ``r_hi`` is refused (:func:`solve_table`).
+    ``cooperative``, 1.3 for ``non-cooperative`` and 2.6 for ``adversarial`` (at ``s = 1`` the
+    tubes reach about 0.6, 0.9 and 2 turn radii beyond ``r_c``: an adversary that mirrors UAV
+    1's turns about the perpendicular bisector catches it head-on from ``2 + r_c``). A tube
+    that comes closer than :data:`EDGE_FRACTION` of the axis to ``r_hi`` is refused
+    (:func:`solve_table`).
     """
-    reach = {"cooperative": 0.5, "non-cooperative": 0.65, "adversarial": 1.0}[mode]
+    reach = {"cooperative": 0.5, "non-cooperative": 0.65, "adversarial": 1.3}[mode]
     return 0.5 * r_c, r_c + reach * (1.0 + s)
+
+
+def range_nodes(n: int, r_c: float, s: float, mode: str) -> int:
+    """Nodes of the range axis on a grid of ``n`` heading nodes: ``n`` per
+    :data:`RANGE_UNIT` turn radii of the axis, at least 8."""
+    lo, hi = range_bounds(r_c, s, mode)
+    return max(8, round(n * (hi - lo) / RANGE_UNIT))
 
 
 def grid_sizes(n: int) -> tuple[int, int, int]:
@@ -159,7 +171,7 @@ def check_grid(n: Any, r_c: float, s: float, mode: str) -> int:
         raise InputError(f"grid must be an even number of nodes within [12, 160], got {n!r}")
     lo, hi = range_bounds(r_c, s, mode)
     coarse = grid_sizes(n)[0]
-    across = 2.0 * r_c / ((hi - lo) / (coarse - 1))
+    across = 2.0 * r_c / ((hi - lo) / (range_nodes(coarse, r_c, s, mode) - 1))
     if across < MIN_CELLS_ACROSS:
         raise InputError(f"grid = {n} is too coarse for the collision radius: its coarsest grid "
                          f"({coarse} nodes) has {across:.2f} range cells across the collision "
@@ -319,14 +331,15 @@ def solve_table(r_c: float, mode: str, s: float = 1.0, n: int = DEFAULT_GRID,
     check_choice("accuracy", accuracy, ACCURACIES)
     r_lo, r_hi = range_bounds(r_c, s, mode)
     t0 = time.perf_counter()
+    n_r = range_nodes(n, r_c, s, mode)
     grid = hj.Grid.from_lattice_parameters_and_boundary_conditions(
         hj.sets.Box(np.array([r_lo, -math.pi, -math.pi]), np.array([r_hi, math.pi, math.pi])),
-        (n, n, n), periodic_dims=(1, 2))
+        (n_r, n, n), periodic_dims=(1, 2))
     settings = hj.SolverSettings.with_accuracy(
         accuracy, hamiltonian_postprocessor=hj.solver.backwards_reachable_tube)
     dynamics = encounter_dynamics(mode, float(s))
     values = grid.states[..., 0] - r_c
-    band = BAND_CELLS * (r_hi - r_lo) / (n - 1)
+    band = BAND_CELLS * (r_hi - r_lo) / (n_r - 1)
     t, converged, history = 0.0, False, []
     while -t < MAX_TIME:
         new = hj.step(settings, dynamics, grid, t, values, t - TIME_STEP, progress_bar=False)
@@ -409,7 +422,7 @@ def value_table(r_c: float, mode: str, s: float = 1.0, n: int = DEFAULT_GRID,
     """The value table of one mode and grid: read from the store, else solved and stored."""
     path = _entry(r_c, mode, s, n, accuracy)
     found = _load(path, mode, accuracy)
-    if found is not None and found.values.shape == (n, n, n):
+    if found is not None and found.values.shape == (range_nodes(n, r_c, s, mode), n, n):
         return found
     table = solve_table(r_c, mode, s, n, accuracy, progress)
     _save(path, table)

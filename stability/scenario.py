@@ -31,6 +31,10 @@ EQ22_READINGS = ("corrected", "printed")
 DISPERSIONS = ("centroid", "nearest", "inverse-square")
 TURN_TABLES = ("prose", "printed-first", "printed-last")
 EQ31_READINGS = ("swapped", "printed")
+SAFETY = ("none", "hj")
+#: The encounter modes of the safety filter's value table
+#: (:data:`swarmstab.stability.reachability.MODES`).
+SAFETY_MODES = ("cooperative", "non-cooperative", "adversarial")
 
 #: Most integrator steps one run may take (a horizon/dt beyond it is refused before any work).
 MAX_STEPS = 10**7
@@ -208,6 +212,12 @@ class Scenario:
         ``all-pairs`` or ``kdtree``.
     record_every
         Steps between recorded frames.
+    safety, safety_mode, safety_margin, safety_gamma, safety_grid
+        The safety filter over the rules' turn command (:mod:`swarmstab.stability.safety`):
+        ``none`` or ``hj`` (the Hamilton-Jacobi value table of the pairwise encounter in mode
+        ``safety_mode``, on a ``safety_grid``-node grid). A pair whose value, less the grid's
+        error bound, is below ``safety_margin`` (m) constrains the UAV's turn to
+        ``dh/dt >= -safety_gamma h`` (``safety_gamma`` in units of ``eta_H_max / V``).
     """
 
     name: str = "custom"
@@ -254,6 +264,11 @@ class Scenario:
     neighbour_search: str = "auto"
     dense_limit: int = 256
     record_every: int = 10
+    safety: str = "none"
+    safety_mode: str = "cooperative"
+    safety_margin: float = 20.0
+    safety_gamma: float = 2.0
+    safety_grid: int = 48
 
     #: kind of range (:data:`swarmstab.stability.checks.RANGES`) of each numeric field
     NUMBER_KINDS: ClassVar[dict[str, str]] = {
@@ -263,6 +278,7 @@ class Scenario:
         "eta_H_max": "acceleration", "eta_V_max": "acceleration", "theta_max_deg": "pitch_limit",
         "sigma": "noise", "z_offset": "coordinate", "y_offset": "coordinate", "dt": "time_step",
         "horizon": "duration", "redraw_interval": "duration", "collision_radius": "range",
+        "safety_margin": "length", "safety_gamma": "positive_weight",
     }
     #: options of each choice field
     CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
@@ -270,7 +286,7 @@ class Scenario:
         "avoid_reference": REFERENCES, "integrator": INTEGRATORS,
         "neighbour_search": SEARCHES, "azimuth": AZIMUTHS, "angle_mean": ANGLE_MEANS,
         "eq22": EQ22_READINGS, "dispersion": DISPERSIONS, "turn_table": TURN_TABLES,
-        "eq31": EQ31_READINGS,
+        "eq31": EQ31_READINGS, "safety": SAFETY, "safety_mode": SAFETY_MODES,
     }
 
     def __post_init__(self) -> None:
@@ -301,6 +317,9 @@ class Scenario:
         check_integer("dense_limit", self.dense_limit)
         if self.dense_limit < 2:
             raise InputError(f"dense_limit must be at least 2, got {self.dense_limit!r}")
+        check_integer("safety_grid", self.safety_grid)
+        if self.safety == "hj":
+            self._check_safety()
         if self.n_uavs > 10**6:
             raise InputError(f"the groups hold {self.n_uavs} UAVs; at most 1e6 per run")
         self._check_geometry()
@@ -366,6 +385,17 @@ class Scenario:
         if self.avoidance != "none" and len(self.groups) < 2:
             raise InputError(f"avoidance={self.avoidance!r} needs at least two groups, "
                              f"got {len(self.groups)}")
+
+    def _check_safety(self) -> None:
+        """The filter's encounter must be one the solver takes (its ranges, its grid)."""
+        from swarmstab.stability.reachability import EncounterParams, check_grid
+
+        try:
+            params = EncounterParams(V=self.V, eta_H_max=self.eta_H_max,
+                                     R_c=self.collision_radius)
+        except InputError as err:
+            raise InputError(f"safety = 'hj': {err}") from None
+        check_grid(self.safety_grid, params.r_c, params.s, self.safety_mode)
 
     # --- derived values -----------------------------------------------------------------
     @property

@@ -44,6 +44,9 @@ class SimulationResult:
     collision_pairs
         Per run, the pairs ``(i, j)`` (UAV indices, ``i < j``) ever within the collision
         radius.
+    overrides
+        Per run, the UAV-steps at which the safety filter changed the rules' turn command (at
+        the step start; zero without the filter).
     backend
         The backend that integrated it (``numpy`` or ``compiled``).
     """
@@ -61,7 +64,15 @@ class SimulationResult:
     collisions_between: np.ndarray
     safety: np.ndarray
     collision_pairs: tuple[np.ndarray, ...]
+    overrides: np.ndarray | None = None
     backend: str = "numpy"
+
+    def override_fraction(self, run: int = 0) -> float:
+        """Fraction of the run's UAV-steps at which the safety filter changed the command."""
+        if self.overrides is None:
+            return 0.0
+        steps = self.scenario.steps * self.states.shape[2]
+        return float(self.overrides[run]) / steps
 
     def collided_uavs(self, run: int = 0) -> dict[str, object]:
         """UAVs that came within the collision radius, from the pairs ever in collision.
@@ -139,6 +150,7 @@ class SimulationResult:
                                           np.degrees(np.max(s["heading_deviation"][run], axis=0))],
             "pitch_deviation_max_deg": [float(v) for v in
                                         np.degrees(np.max(s["pitch_deviation"][run], axis=0))],
+            "override_fraction": self.override_fraction(run),
             "missing": missing,
         }
 
@@ -254,5 +266,6 @@ def simulate(scenario: Scenario, seeds: Sequence[int] | None = None,
         collisions_between=tracker.events_between,
         safety=tracker.safety(N * (N - 1) // 2),
         collision_pairs=tracker.pairs_per_run(),
+        overrides=tracker.overrides.copy(),
         backend=name,
     )

@@ -186,6 +186,12 @@ class SwarmModel:
         self._kinematics = compiled.agent_kinematics()
         self.readings = Readings.of(scenario)
         self.kdtree = uses_kdtree(self.N, scenario.neighbour_search, scenario.dense_limit)
+        #: the safety filter's table (:mod:`swarmstab.stability.safety`), or None without it
+        self.safety = None
+        if scenario.safety == "hj":
+            from swarmstab.stability.safety import filter_table
+
+            self.safety = filter_table(scenario)
 
     # --- neighbour pairs -----------------------------------------------------------------
     def pairs_for_step(self, X: np.ndarray, noise: np.ndarray, step: int = 0) -> SplitPairs:
@@ -274,7 +280,22 @@ class SwarmModel:
         eta_H = np.clip(sc.k * dpsi, -sc.eta_H_max, sc.eta_H_max)
         eta_V = np.clip(sc.k * dtheta, -sc.eta_V_max, sc.eta_V_max)
         ctx.diagnostics = {"alien": av.alien, "w_av": av.w_av}
+        if self.safety is not None:
+            eta_H, ctx.diagnostics["override"] = self._filter(eta_H, own, aliens, psi)
         return eta_H, eta_V
+
+    def _filter(self, eta_H: np.ndarray, own: Perception, aliens: Perception,
+                psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The safety filter over the rules' ``eta_H``, on every UAV sensed within rho (own
+        group and aliens, in ascending ``(I, J)`` as the compiled kernel reads them)."""
+        from swarmstab.stability.safety import filter_commands
+
+        I = np.concatenate([own.I, aliens.I])
+        J = np.concatenate([own.J, aliens.J])
+        order = np.lexsort((J, I))
+        D = np.concatenate([own.D, aliens.D], axis=1)[:, order]
+        assert self.safety is not None
+        return filter_commands(self.safety, eta_H, I[order], J[order], D, psi)
 
     def kinematics(self, X: np.ndarray, eta_H: np.ndarray, eta_V: np.ndarray) -> np.ndarray:
         """Equations (1)-(5) for all UAVs: the derived agent model, lambdified."""
