@@ -71,6 +71,7 @@ def parameters(sc: Scenario, runs: int, n_uavs: int, dense: bool) -> tuple[np.nd
         "eq22_printed": 1 if sc.eq22 == "printed" else 0,
         "dispersion": kernel.DISPERSION_CODES[sc.dispersion],
         "turn_last": 1 if sc.turn_table == "printed-last" else 0,
+        "safety": 1 if sc.safety == "hj" else 0,
     }
     return (np.array([float(values[n]) for n in kernel.PRM]),
             np.array([int(ints[n]) for n in kernel.IPRM], dtype=np.int64))
@@ -102,6 +103,13 @@ class CompiledBackend:
         self.cand_size = 1 if self.dense else CANDIDATES_PER_UAV * self.M
         self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
         self.orig = np.arange(self.M, dtype=np.int64)  # batch index of the UAV at each position
+        if scenario.safety == "hj":
+            from swarmstab.stability.safety import filter_table
+
+            ft = filter_table(scenario)
+            self.stable, self.sprm = ft.table, ft.params
+        else:  # one signature: a dummy table, never read
+            self.stable, self.sprm = np.zeros((4, 2, 1, 1)), np.zeros(10)
 
     @property
     def X(self) -> np.ndarray:
@@ -125,11 +133,12 @@ class CompiledBackend:
             setattr(self, name, np.take(getattr(self, name), perm, axis=-1))
 
     def _call(self, noise: np.ndarray, keys: np.ndarray, contacts: np.ndarray,
-              n_contacts: np.ndarray) -> int:
+              n_contacts: np.ndarray, overrides: np.ndarray) -> int:
         args = (self.S, self.psi_ref, self.theta_ref, self.engaged, self.group, self.orig,
                 self.home, noise, keys, self.prm, self.iprm, self.w_nom, self.w_alien,
                 self.used, self.turn, self.tracker.min_separation,
-                self.tracker.min_between, contacts, n_contacts, self.cand_size)
+                self.tracker.min_between, contacts, n_contacts, self.cand_size,
+                self.stable, self.sprm, overrides)
         variant = "parallel" if self.fn is kernel.advance_parallel else "serial"
         if variant not in FIRST_CALL_SECONDS:
             start = time.perf_counter()
@@ -150,7 +159,8 @@ class CompiledBackend:
         while True:
             contacts = np.empty((self.B, n, self.cap), dtype=np.int64)  # read below n_contacts
             n_contacts = np.zeros((self.B, n), dtype=np.int64)
-            need = self._call(eps, keys, contacts, n_contacts)
+            overrides = np.zeros(self.M, dtype=np.int64)  # per position: steps changed
+            need = self._call(eps, keys, contacts, n_contacts, overrides)
             if need == kernel.NOT_FINITE:
                 raise CheckFailedError(
                     f"compiled backend: a UAV's position is not finite within steps {step0} to "
@@ -166,6 +176,7 @@ class CompiledBackend:
                              self.tracker.min_separation, self.tracker.min_between), saved,
                             strict=True):
                 a[...] = b
+        self.tracker.record_overrides(overrides.reshape(self.B, self.N).sum(axis=1))
         width = int(n_contacts.max(initial=0))  # the buffer's columns in use
         kept = np.arange(width)[None, :] < n_contacts[:, :, None]  # (B, steps, width)
         for k in range(n):  # sorted: the kernel writes them in position order

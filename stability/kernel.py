@@ -33,6 +33,7 @@ import numpy as np
 from numba import njit, prange
 
 from swarmstab.stability.kernel_kinematics import agent_rates
+from swarmstab.stability.kernel_safety import safety_turn
 from swarmstab.stability.kernel_math import (
     LANES,
     atan,
@@ -49,7 +50,7 @@ PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h",
 #: Names of the integer parameters, in the order of ``iprm``.
 IPRM = ("avoidance", "scheme", "reference", "cohesion_all", "vertical", "sampled", "N",
         "dense", "B", "reuse", "arctan", "arithmetic", "eq22_printed", "dispersion",
-        "turn_last")
+        "turn_last", "safety")
 DISPERSION_CODES = {"centroid": 0, "nearest": 1, "inverse-square": 2}
 AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
 SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
@@ -768,7 +769,7 @@ def _scalars(prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.n
     return ((prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9],
              prm[10], prm[11], prm[12], prm[13], prm[14], prm[15], prm[16]),
             (iprm[0], iprm[1], iprm[2], iprm[3], iprm[4], iprm[5], iprm[6], iprm[7], iprm[8],
-             iprm[9], iprm[10], iprm[11], iprm[12], iprm[13], iprm[14]),
+             iprm[9], iprm[10], iprm[11], iprm[12], iprm[13], iprm[14], iprm[15]),
             (w_nom[0], w_nom[1], w_nom[2], w_nom[3], w_nom[4], w_nom[5]),
             (w_alien[0], w_alien[1], w_alien[2], w_alien[3], w_alien[4], w_alien[5]),
             (used[0], used[1], used[2], used[3], used[4]))
@@ -778,11 +779,25 @@ def _scalars(prm: np.ndarray, iprm: np.ndarray, w_nom: np.ndarray, w_alien: np.n
 def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                  evaluate: bool, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                  trig, cand_start, cand_count, cand_buf, prm, iprm, w_nom,
-                 w_alien, used, turn, eta, alien_now, K, scores) -> None:
-    """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``."""
+                 w_alien, used, turn, eta, alien_now, K, scores, stable, sprm,
+                 overrides) -> None:
+    """Commands (when ``evaluate``) and kinematics rates ``K[stage]`` of ``lo_i .. hi_i - 1``;
+    with the safety filter on (``iprm`` ``safety``) the rules' turn goes through
+    :func:`~swarmstab.stability.kernel_safety.safety_turn` (``stable``, ``sprm``) and
+    ``overrides[i]`` counts the steps at which it changed."""
     prm_t, iprm_t, nom_t, alien_t, used_t = _scalars(prm, iprm, w_nom, w_alien, used)
     V = prm_t[0]
     lanes = lane_buffer()  # the rules' arc tangents, asked and answered per UAV
+    safe_on = evaluate and iprm_t[15] == 1
+    room = 1
+    if safe_on:  # the filter's constraints: at most one per candidate
+        if dense:
+            room = N
+        else:
+            for i in range(lo_i, hi_i):
+                room = max(room, cand_count[i])
+    cons = np.empty((2, room))
+    vals = np.empty(4)
     for i in range(lo_i, hi_i):
         if evaluate:
             base = (i // N) * N
@@ -795,6 +810,11 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
             eh, ev, al = uav_command(i, Y, nbr, base, orig, key, home, psi_ref,
                                      theta_ref, cand_buf, n_c, lo_c, prm_t, iprm_t,
                                      nom_t, alien_t, used_t, turn, lanes, scores)
+            if safe_on:
+                eh, changed = safety_turn(i, eh, Y, nbr, cand_buf, n_c, lo_c, prm_t[2],
+                                          stable, sprm, cons, vals)
+                if changed and stage == 0:
+                    overrides[i] += 1
             eta[0, i] = eh
             eta[1, i] = ev
             if stage == 0:
@@ -838,7 +858,7 @@ _scores_chunk = _jit(_copy(_scores.py_func, "_scores_chunk"))
 
 def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
              w_nom, w_alien, used, turn, min_sep, min_between, contacts,
-             n_contacts, cand_size):
+             n_contacts, cand_size, stable, sprm, overrides):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
     needed (``> 0``) when ``cand_size`` slots were too few (the caller asks for more and
     repeats), or :data:`NOT_FINITE` when the cell list met a position that is not finite.
@@ -888,7 +908,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
                     _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, nbr, orig,
                                  home, keys, psi_ref, theta_ref, trig, cand_start,
                                  cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
-                                 eta, alien_now, K, scores)
+                                 eta, alien_now, K, scores, stable, sprm, overrides)
                 _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
         return 0
     chunks = (M + CHUNK - 1) // CHUNK
@@ -951,7 +971,8 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
                 _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
                              evaluate, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                              trig, cand_start, cand_count, cand_buf, prm, iprm,
-                             w_nom, w_alien, used, turn, eta, alien_now, K, scores)
+                             w_nom, w_alien, used, turn, eta, alien_now, K, scores, stable,
+                             sprm, overrides)
         for q in prange(chunks):
             _update_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), dt, theta_max, S, K, engaged,
                     alien_now)

@@ -136,15 +136,18 @@ class EncounterParams:
 def range_bounds(r_c: float, s: float, mode: str) -> tuple[float, float]:
     """The range axis ``[r_c / 2, r_hi]`` (turn radii).
 
-    ``r_hi`` is ``r_c`` plus a multiple of the closing speed ``1 + s``: a turn radius for
-    ``cooperative``, 1.3 for ``non-cooperative`` and 2.6 for ``adversarial`` (at ``s = 1`` the
-    tubes reach about 0.6, 0.9 and 2 turn radii beyond ``r_c``: an adversary that mirrors UAV
-    1's turns about the perpendicular bisector catches it head-on from ``2 + r_c``). A tube
-    that comes closer than :data:`EDGE_FRACTION` of the axis to ``r_hi`` is refused
-    (:func:`solve_table`).
+    ``r_hi`` is a multiple of a distance the tube reaches head-on: 1.5 times the exact
+    cooperative head-on distance (:func:`exact_head_on`), 1.4 times the non-cooperative one,
+    and for ``adversarial`` 1.3 times ``(2 + r_c)(1 + s)/2`` (at ``s = 1`` an adversary that
+    mirrors UAV 1's turns about the perpendicular bisector catches it head-on from
+    ``2 + r_c``). A tube that comes closer than :data:`EDGE_FRACTION` of the axis to ``r_hi``
+    is refused (:func:`solve_table`).
     """
-    reach = {"cooperative": 0.5, "non-cooperative": 0.65, "adversarial": 1.3}[mode]
-    return 0.5 * r_c, r_c + reach * (1.0 + s)
+    if mode == "adversarial":
+        reach = 1.3 * (2.0 + r_c) * (1.0 + s) / 2.0
+    else:
+        reach = (1.5 if mode == "cooperative" else 1.4) * exact_head_on(r_c, s, mode)
+    return 0.5 * r_c, reach
 
 
 def range_nodes(n: int, r_c: float, s: float, mode: str) -> int:
@@ -570,6 +573,7 @@ def head_on_gap(d: float, r_c: float, s: float, mode: str) -> float:
     return min(float(best.fun), float(ds[i])) - r_c
 
 
+@functools.lru_cache(maxsize=64)
 def exact_head_on(r_c: float, s: float, mode: str) -> float:
     """The smallest head-on distance (turn radii) from which the pair avoids collision when
     UAV 1 (and in ``cooperative`` UAV 2) turns at the limit at once: the root of

@@ -7,14 +7,18 @@ delta_psi_2)`` (this UAV is UAV 1; the perceived offset, as the rules see it) an
 ``h`` of the scenario's ``safety_mode`` (:mod:`swarmstab.stability.reachability`, read from
 the store: no JAX at run time), trilinear in the table and its central-difference gradient.
 
-Let ``h~ = h - e`` with ``e`` the grid's error bound. A pair with ``h~ < safety_margin / L``
-gives the affine constraint on this UAV's turn ``u = eta_H / eta_H_max``
+Let ``h~ = h - e - m`` with ``e`` the grid's error bound and ``m = safety_margin / L``: the
+superlevel set ``h >= e + m`` is the set of states from which the pair can keep clear of a
+collision circle ``m`` larger, so the filter keeps the pair ``m`` metres clear of the tube on
+top of the grid's error. Every pair within the table's range ``r < r_hi`` gives the affine
+constraint on this UAV's turn ``u = eta_H / eta_H_max``
 
     a + b u >= -gamma h~,    b = dh/d delta_psi_1,
     a = dh/dr r' - (dh/d delta_psi_1 + dh/d delta_psi_2) psi'      (the drift's part)
 
 (the Hamiltonian is affine in the controls; ``r'`` and ``psi'`` are the derived drift,
-:func:`swarmstab.stability.compiled.encounter_drift`), with the other UAV's part by mode:
+:func:`swarmstab.stability.compiled.encounter_drift`), with the other UAV's part by mode (a constraint binds only where ``gamma h~`` is below the
+largest ``|dh/dt|``, about ``1 + s``: pairs far outside the tube are never constrained):
 ``non-cooperative`` takes it as holding its course (no term), ``adversarial`` at its worst
 (``-|dh/d delta_psi_2| / s``), ``cooperative`` as doing its own half: each UAV of the pair
 enforces half of the drift and of ``gamma h~``, so that the two constraints add up to the
@@ -78,8 +82,10 @@ class FilterTable:
 
 
 @functools.lru_cache(maxsize=8)
-def _filter_table(V: float, eta_H_max: float, R_c: float, mode: str, grid: int,
-                  margin: float, gamma: float, theta_max_deg: float, dims: int) -> FilterTable:
+def encounter_filter_table(V: float, eta_H_max: float, R_c: float, mode: str, grid: int,
+                           margin: float, gamma: float, theta_max_deg: float,
+                           dims: int) -> FilterTable:
+    """The filter's table of an encounter (:func:`filter_table` of a scenario's values)."""
     params = EncounterParams(V=V, eta_H_max=eta_H_max, R_c=R_c)
     result = unsafe_set(params, mode, grid)
     tab = result.table
@@ -96,7 +102,7 @@ def _filter_table(V: float, eta_H_max: float, R_c: float, mode: str, grid: int,
 
 def filter_table(sc: Scenario) -> FilterTable:
     """The filter's table for ``sc`` (the store's, or solved once and stored: needs JAX then)."""
-    return _filter_table(sc.V, sc.eta_H_max, sc.collision_radius, sc.safety_mode,
+    return encounter_filter_table(sc.V, sc.eta_H_max, sc.collision_radius, sc.safety_mode,
                          sc.safety_grid, sc.safety_margin, sc.safety_gamma, sc.theta_max_deg,
                          sc.dims)
 
@@ -145,8 +151,8 @@ def pair_constraints(ft: FilterTable, dx: np.ndarray, dy: np.ndarray, dz: np.nda
     a1 = wrap(psi_i - los)
     a2 = wrap(psi_j - los)
     v = interpolate(ft.table, r_lo, r_hi, r, a1, a2)
-    h = v[0] - err
-    active = near & (h < margin)
+    h = v[0] - err - margin
+    active = near
     r_dot, los_dot = encounter_drift()(np.maximum(r, r_lo), np.sin(a1), np.cos(a1),
                                        np.sin(a2), np.cos(a2), s)
     drift = v[1] * r_dot - (v[2] + v[3]) * los_dot
@@ -211,5 +217,5 @@ def filter_commands(ft: FilterTable, eta_H: np.ndarray, I: np.ndarray, J: np.nda
     return out, changed
 
 
-__all__ = ["BISECTIONS", "FILTER_PARAMS", "MODE_CODES", "FilterTable", "filter_commands",
-           "filter_table", "interpolate", "pair_constraints", "solve_turn"]
+__all__ = ["BISECTIONS", "FILTER_PARAMS", "MODE_CODES", "FilterTable",
+           "encounter_filter_table", "filter_commands", "filter_table", "interpolate", "pair_constraints", "solve_turn"]

@@ -215,9 +215,10 @@ class Scenario:
     safety, safety_mode, safety_margin, safety_gamma, safety_grid
         The safety filter over the rules' turn command (:mod:`swarmstab.stability.safety`):
         ``none`` or ``hj`` (the Hamilton-Jacobi value table of the pairwise encounter in mode
-        ``safety_mode``, on a ``safety_grid``-node grid). A pair whose value, less the grid's
-        error bound, is below ``safety_margin`` (m) constrains the UAV's turn to
-        ``dh/dt >= -safety_gamma h`` (``safety_gamma`` in units of ``eta_H_max / V``).
+        ``safety_mode``, on a ``safety_grid``-node grid). The filter keeps every sensed pair
+        ``safety_margin`` (m) clear of the unsafe set on top of the grid's error bound, by the
+        constraint ``dh/dt >= -safety_gamma h`` on the UAV's turn (``h``: the value less the
+        error bound and the margin; ``safety_gamma`` in units of ``eta_H_max / V``).
     """
 
     name: str = "custom"
@@ -266,7 +267,7 @@ class Scenario:
     record_every: int = 10
     safety: str = "none"
     safety_mode: str = "cooperative"
-    safety_margin: float = 20.0
+    safety_margin: float = 5.0
     safety_gamma: float = 2.0
     safety_grid: int = 48
 

@@ -472,6 +472,53 @@ def _parse_values(text: str) -> list[float]:
 _LOCUS_UNITS = {"V": "m/s", "V2": "m/s", "k": "m/s^2 per rad", "w_c": "", "eta_max": "m/s^2"}
 
 
+def _cmd_safety(args: argparse.Namespace) -> int:
+    from swarmstab.stability.outputs import PLOT_FORMATS, OutputSet, check_output_file
+    from swarmstab.stability.reachability import EncounterParams, check_grid, unsafe_set
+
+    plot_path = check_output_file(args.plot, "--plot", PLOT_FORMATS) \
+        if args.plot is not None else None
+    params = EncounterParams(V=args.speed, eta_H_max=args.eta_max, R_c=args.radius,
+                             V2=args.speed2)
+    check_grid(args.grid, params.r_c, params.s, args.mode)
+    note = None if args.json or args.quiet else (lambda text: print(text, file=sys.stderr))
+    result = unsafe_set(params, args.mode, args.grid, args.accuracy, progress=note)
+    if plot_path is not None:
+        from swarmstab.stability.plotting import unsafe_set_plot
+
+        def draw(tmp: Path) -> None:
+            fmt = plot_path.suffix.lstrip(".")
+            unsafe_set_plot(result).savefig(tmp, format=fmt, dpi=110,
+                                            metadata={"Date": None} if fmt == "svg" else {})
+
+        outputs = OutputSet()
+        outputs.add(plot_path, draw)
+        outputs.commit()
+    d = result.as_dict()
+    if args.json:
+        _print_json(d)
+        return 0
+    print(f"{d['mode']} encounter: V = {d['V']:g} m/s (UAV 2: {d['V'] * d['speed_ratio']:g} "
+          f"m/s), eta_max = {d['eta_max']:g} m/s^2, collision radius {d['radius']:g} m, turn "
+          f"radius {d['turn_radius']:.4g} m")
+    exact = "" if d["head_on_exact"] is None else f" (exact {d['head_on_exact']:.4g} m)"
+    print(f"head-on distance  {d['head_on_distance']:.4g} m{exact}")
+    print(f"guaranteed range  {d['guaranteed_range']:.4g} m: from beyond it UAV 1 can always "
+          f"avoid")
+    print(f"grid error bound  {d['error_bound']:.3g} m (three grids "
+          f"{' / '.join('x'.join(map(str, g)) for g in d['grid'])})")
+    for name, fig in d["convergence"].items():
+        order = "none" if fig["observed_order"] is None else f"{fig['observed_order']:.2f}"
+        print(f"  {name}: " + ", ".join(f"{v:.4g}" for v in fig["values_m"])
+              + f" m; observed order {order}")
+    state = "stopped growing" if d["tube_converged"] else "still growing at the time limit"
+    print(f"tube {state} after {d['tube_time']:.3g} s; solved in {d['solve_seconds']:.1f} s"
+          + (" (cached)" if d["cached"] else ""))
+    if plot_path is not None:
+        print(f"wrote {plot_path}")
+    return 0
+
+
 def _cmd_locus(args: argparse.Namespace) -> int:
     from swarmstab.stability.linear import eigen_locus
 
@@ -711,6 +758,31 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
     p.add_argument("--plot", metavar="FILE", help="write the locus figure (.png, .svg ...)")
     p.set_defaults(run=_cmd_locus)
+
+    from swarmstab.stability.reachability import ACCURACIES, DEFAULT_GRID, MODES
+
+    p = sub.add_parser("safety", help="the pairwise unsafe set by Hamilton-Jacobi reachability: "
+                       "head-on distance and guaranteed range")
+    p.add_argument("--speed", type=_number("speed", "speed"), default=20.0,
+                   help="speed V (m/s, default 20)")
+    p.add_argument("--speed2", type=_number("speed2", "speed"), default=None,
+                   help="speed of UAV 2 (m/s, default V; V2/V within [0.25, 4])")
+    p.add_argument("--eta-max", type=_number("eta_max", "acceleration"), default=4.905,
+                   help="horizontal load-factor limit (m/s^2, default 0.5 g)")
+    p.add_argument("--radius", type=_number("radius", "range"), default=10.0,
+                   help="collision radius R_c (m, default 10)")
+    p.add_argument("--mode", choices=MODES, default="cooperative",
+                   help="cooperative (both avoid), non-cooperative (UAV 2 holds its course) "
+                   "or adversarial (UAV 2 steers to collide)")
+    p.add_argument("--grid", type=_count("--grid", 1, 10**4), default=DEFAULT_GRID,
+                   help=f"nodes per heading axis of the finest grid (even, 12-160; default "
+                   f"{DEFAULT_GRID})")
+    p.add_argument("--accuracy", choices=ACCURACIES, default="very_high",
+                   help="hj_reachability's scheme (default very_high: WENO5, TVD-RK3)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write slices of the unsafe set (.svg, .png ...)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(run=_cmd_safety)
 
     p = sub.add_parser("errata", help="the paper's printed equations against the derivation")
     p.add_argument("--json", action="store_true", help="print a JSON list")
