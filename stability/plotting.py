@@ -332,49 +332,33 @@ def plot_factor_effects(path: Path, factors: list[dict]) -> None:
     _save(fig, path)
 
 
-def unsafe_set_plot(result, fig=None, headings_deg: tuple[float, ...] = (180.0, 135.0, 90.0,
-                                                                         0.0)):
-    """Slices of the unsafe set (:func:`swarmstab.stability.reachability.unsafe_set`) in UAV
-    1's body frame, in metres: where UAV 2 may be, at each relative heading
-    ``psi_2 - psi_1`` of ``headings_deg``, for the pair to be unable to avoid collision, with
-    the collision circle. Returns the :class:`matplotlib.figure.Figure` (no backend is chosen;
-    the caller saves or shows it).
-    """
+
+def unsafe_set_plot(slices: list[dict], title: str, radius: float, fig=None):
+    """Slices of an unsafe set (:func:`swarmstab.stability.reachability.unsafe_slices`) in UAV
+    1's body frame, in metres, one panel per relative heading, with the collision circle and
+    UAV 1's heading. Returns the :class:`matplotlib.figure.Figure` (no backend is chosen; the
+    caller saves or shows it)."""
     from matplotlib.figure import Figure
 
-    from swarmstab.stability.safety import interpolate
-
-    table = result.table
-    L = result.params.turn_radius
-    packed = table.packed()
-    extent = table.r_hi * L
-    xs = np.linspace(-extent, extent, 241)
-    X, Y = np.meshgrid(xs, xs)
-    R = np.hypot(X, Y) / L
-    bearing = np.arctan2(Y, X)
     if fig is None:
-        fig = Figure(figsize=(3.2 * len(headings_deg), 3.6), layout="constrained")
-    axes = fig.subplots(1, len(headings_deg), squeeze=False)[0]
+        fig = Figure(figsize=(3.1 * len(slices), 3.5), layout="constrained")
+    axes = fig.subplots(1, len(slices), squeeze=False)[0]
     circle = np.linspace(0.0, 2.0 * np.pi, 181)
-    for ax, rel in zip(axes, headings_deg, strict=True):
-        a1 = -bearing
-        a2 = np.radians(rel) - bearing
-        a1 = np.pi - np.remainder(np.pi - a1, 2.0 * np.pi)
-        a2 = np.pi - np.remainder(np.pi - a2, 2.0 * np.pi)
-        h = interpolate(packed, table.r_lo, table.r_hi, R.ravel(), a1.ravel(), a2.ravel())[0]
-        h = np.where(R.ravel() <= table.r_hi, h, np.nan).reshape(R.shape)
-        ax.contourf(X, Y, h, levels=[-10.0, 0.0], colors=["#d62728"], alpha=0.45)
-        ax.contour(X, Y, h, levels=[0.0], colors=["#d62728"], linewidths=1.0)
-        rc = result.params.R_c
-        ax.plot(rc * np.cos(circle), rc * np.sin(circle), "k-", lw=0.8,
-                label="collision circle")
-        ax.annotate("", xy=(0.25 * extent, 0.0), xytext=(0.0, 0.0),
+    reach = max((abs(v) for sl in slices for seg in sl["lines"] for pt in seg for v in pt),
+                default=radius)
+    for ax, sl in zip(axes, slices, strict=True):
+        for seg in sl["lines"]:
+            pts = np.asarray(seg)
+            ax.fill(pts[:, 0], pts[:, 1], color="#d62728", alpha=0.35, lw=0)
+            ax.plot(pts[:, 0], pts[:, 1], color="#d62728", lw=1.0)
+        ax.plot(radius * np.cos(circle), radius * np.sin(circle), "k-", lw=0.8)
+        ax.annotate("", xy=(0.3 * reach, 0.0), xytext=(0.0, 0.0),
                     arrowprops={"arrowstyle": "->", "color": "k"})
-        ax.set_title(f"psi_2 - psi_1 = {rel:g} deg", fontsize=9)
-        ax.set_xlabel("x, along UAV 1's heading (m)")
+        ax.set_xlim(-1.1 * reach, 1.1 * reach)
+        ax.set_ylim(-1.1 * reach, 1.1 * reach)
+        ax.set_title(f"psi_2 - psi_1 = {sl['heading_deg']:g} deg", fontsize=9)
+        ax.set_xlabel("x along UAV 1's heading (m)", fontsize=8)
         ax.set_aspect("equal")
-    axes[0].set_ylabel("y, to UAV 1's left (m)")
-    fig.suptitle(f"{result.mode} unsafe set (red): V = {result.params.V:g} m/s, eta_max = "
-                 f"{result.params.eta_H_max:g} m/s^2, R_c = {result.params.R_c:g} m",
-                 fontsize=10)
+    axes[0].set_ylabel("y to UAV 1's left (m)", fontsize=8)
+    fig.suptitle(title, fontsize=10)
     return fig

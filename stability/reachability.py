@@ -542,6 +542,39 @@ def unsafe_set(params: EncounterParams, mode: str = "cooperative", n: int = DEFA
     return UnsafeSetResult(params, mode, tables, figures, exact)  # type: ignore[arg-type]
 
 
+#: Relative headings ``psi_2 - psi_1`` (deg) of the slices of :func:`unsafe_slices`.
+SLICE_HEADINGS = (180.0, 135.0, 90.0, 0.0)
+
+
+def unsafe_slices(result: UnsafeSetResult, headings_deg: tuple[float, ...] = SLICE_HEADINGS,
+                  size: int = 241) -> list[dict[str, Any]]:
+    """The boundary of the unsafe set in UAV 1's body frame (x along its heading, y to its
+    left, metres), at each relative heading ``psi_2 - psi_1`` of ``headings_deg``: where UAV 2
+    may be for the pair to be unable to avoid collision. Each slice holds the zero level of
+    ``h`` (finest grid, trilinear) as polylines (points rounded to 1 cm)."""
+    import contourpy
+
+    from swarmstab.stability.safety import interpolate  # the filter's own lookup
+
+    tab = result.table
+    L = result.params.turn_radius
+    packed = tab.packed()
+    extent = tab.r_hi * L
+    xs = np.linspace(-extent, extent, size)
+    X, Y = np.meshgrid(xs, xs)
+    R = np.hypot(X, Y) / L
+    bearing = np.arctan2(Y, X)
+    out = []
+    for rel in headings_deg:
+        a1 = math.pi - np.remainder(math.pi + bearing, 2 * math.pi)
+        a2 = math.pi - np.remainder(math.pi - (math.radians(rel) - bearing), 2 * math.pi)
+        h = interpolate(packed, tab.r_lo, tab.r_hi, R.ravel(), a1.ravel(), a2.ravel())[0]
+        h = np.where(R.ravel() <= tab.r_hi, h, 1.0).reshape(R.shape)
+        lines = contourpy.contour_generator(xs, xs, h).lines(0.0)
+        out.append({"heading_deg": rel, "lines": [np.round(seg, 2).tolist() for seg in lines]})
+    return out
+
+
 # --- exact head-on distances ----------------------------------------------------------------------
 def head_on_gap(d: float, r_c: float, s: float, mode: str) -> float:
     """Closest approach minus ``r_c`` of a head-on pair started ``d`` apart, UAV 1 turning at
@@ -582,7 +615,8 @@ def exact_head_on(r_c: float, s: float, mode: str) -> float:
                         xtol=1e-12))
 
 
-__all__ = ["ACCURACIES", "DEFAULT_ACCURACY", "DEFAULT_GRID", "MODES", "EncounterParams",
+__all__ = ["ACCURACIES", "DEFAULT_ACCURACY", "DEFAULT_GRID", "MODES", "SLICE_HEADINGS",
+           "EncounterParams",
            "Figure", "UnsafeSetResult", "ValueTable", "check_grid", "encounter_dynamics",
            "exact_head_on", "grid_sizes", "head_on_gap", "observed_order", "range_bounds",
-           "solve_table", "store_dir", "unsafe_set", "value_table"]
+           "solve_table", "store_dir", "unsafe_set", "unsafe_slices", "value_table"]

@@ -274,6 +274,7 @@ def _print_rows(title: str, rows: list[dict], columns: Sequence[tuple[str, str]]
 
 def _cmd_validate(args: argparse.Namespace) -> int:
     from swarmstab.validation import basins, census, eigen_fit, nuav, orbits, radius
+    from swarmstab.validation import safety as safety_experiment
     from swarmstab.validation.runner import run_tasks
 
     _use_backend(args)
@@ -295,7 +296,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     else:
         radius_tasks = radius.tasks(quick=args.quick)
     modules = {"eigen": eigen_fit, "radius": radius, "census": census, "nuav": nuav,
-               "orbits": orbits, "basins": basins}
+               "orbits": orbits, "basins": basins, "safety": safety_experiment}
     makers = {
         "eigen": lambda: eigen_fit.tasks(quick=args.quick),
         "radius": lambda: radius_tasks,
@@ -306,6 +307,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         "basins": lambda: basins.tasks(quick=args.quick, grid=args.grid,
                                        slices=tuple(args.slice or basins.SLICES),
                                        V=args.speed or 20.0, k=args.gain or 1.0),
+        "safety": lambda: safety_experiment.tasks(quick=args.quick),
     }
     names = [n for n in makers if n != "basins"] if args.experiment == "all" \
         else [args.experiment]
@@ -485,11 +487,16 @@ def _cmd_safety(args: argparse.Namespace) -> int:
     result = unsafe_set(params, args.mode, args.grid, args.accuracy, progress=note)
     if plot_path is not None:
         from swarmstab.stability.plotting import unsafe_set_plot
+        from swarmstab.stability.reachability import unsafe_slices
+
+        title = (f"{args.mode} unsafe set (red): V = {args.speed:g} m/s, eta_max = "
+                 f"{args.eta_max:g} m/s^2, R_c = {args.radius:g} m")
+        fig = unsafe_set_plot(unsafe_slices(result), title, args.radius)
 
         def draw(tmp: Path) -> None:
             fmt = plot_path.suffix.lstrip(".")
-            unsafe_set_plot(result).savefig(tmp, format=fmt, dpi=110,
-                                            metadata={"Date": None} if fmt == "svg" else {})
+            fig.savefig(tmp, format=fmt, dpi=110,
+                        metadata={"Date": None} if fmt == "svg" else {})
 
         outputs = OutputSet()
         outputs.add(plot_path, draw)
@@ -674,7 +681,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="hold the derivation against the nonlinear simulator",
                        epilog="an interrupted run with --out resumes from the rows written")
     p.add_argument("experiment", choices=["eigen", "radius", "census", "nuav", "orbits",
-                                          "basins", "all"])
+                                          "basins", "safety", "all"],
+                   help="an experiment; 'all' runs every one but basins")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows (jsonl, csv, json) to DIR")
     p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
