@@ -47,13 +47,15 @@ from swarmstab.report.render import (
     to_html,
     to_markdown,
 )
+from swarmstab.report.safety_section import safety_section
 from swarmstab.stability.outputs import write_atomic
 from swarmstab.validation.evidence import audit_erratum, settle_erratum
 
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
 EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
-               "sensor-range", "encounters", "readings", "orbits", "neutral", "basins")
+               "sensor-range", "encounters", "readings", "orbits", "neutral", "basins",
+               "safety")
 
 
 def _g(x: float | None, digits: int = 4) -> str:
@@ -669,9 +671,9 @@ def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
 def readings_section() -> list[Block]:
     rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
     return [
-        Heading(2, "11. Readings chosen for each ambiguity"),
+        Heading(2, "12. Readings chosen for each ambiguity"),
         Table(("item", "our reading"), rows,
-              caption="Table 11.1. The reading chosen for each ambiguous item."),
+              caption="Table 12.1. The reading chosen for each ambiguous item."),
         Para("Simulator choices where the paper is silent are documented on the fields of "
              "`swarmstab.stability.scenario.Scenario` (gain, group sizes, spread, collision "
              "radius, limits, cohesion zone, avoidance reference)."),
@@ -727,7 +729,9 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
         *reproduction_section(results, fig_dir),
         *encounters_section(results["encounters"], fig_dir),
         *audit_section(results["readings"][0], fig_dir),
-        *attractors_section(results, fig_dir), *readings_section(),
+        *attractors_section(results, fig_dir),
+        *safety_section(results["safety"], results["sensor-range"], fig_dir),
+        *readings_section(),
     ]
     (out_dir / "derivation.md").write_text(to_markdown(blocks), encoding="utf-8")
     (out_dir / "derivation.html").write_text(to_html(blocks, out_dir, TITLE), encoding="utf-8")

@@ -23,6 +23,7 @@ from swarmstab.validation import (
     radius,
     readings,
     reproduce,
+    safety,
 )
 from swarmstab.validation.provenance import code_version
 from swarmstab.validation.runner import Row, Task, run_tasks
@@ -57,6 +58,8 @@ def experiment_tasks(name: str, quick: bool) -> list[Task]:
         return orbits.neutral_tasks(quick=quick)
     if name == "basins":
         return basins.tasks(quick=quick, slices=("headings",) if quick else basins.SLICES)
+    if name == "safety":
+        return safety.tasks(quick=quick)
     if name == "readings":
         kwargs = {"budget": readings.BUDGET, "quick": False, "factors": None} if not quick \
             else {"budget": 10, "quick": True, "factors": list(readings.QUICK_REPORT_FACTORS)}

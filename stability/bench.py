@@ -210,6 +210,26 @@ def _case_rows(case: str, sc: Scenario, runs: int, steps: int, sample_runs: int 
     return rows
 
 
+def _filter_rows(case: str, sc: Scenario, runs: int, steps: int) -> list[BenchRow]:
+    """The safety filter's cost: the compiled backend on the same states with the filter on
+    (``safety = "hj"``) and off, in this run; ``speedup`` is on over off (below 1: the cost)."""
+    from swarmstab.derivations.errors import InputError
+    from swarmstab.stability.safety import filter_table
+
+    try:
+        filter_table(replace(sc, safety="hj"))
+    except InputError as exc:  # no stored table and no solver to compute one
+        print(f"bench: {case} skipped: {exc}", file=sys.stderr)
+        return []
+    n = layout_of(sc).n
+    X0, noise, keys = _draws(sc, runs, steps)
+    off = runs * n * steps / _time_backend("compiled", sc, runs, X0, noise, keys)
+    on_sc = replace(sc, safety="hj")
+    on = runs * n * steps / _time_backend("compiled", on_sc, runs, X0, noise, keys)
+    return [BenchRow(case, "compiled", n, runs, steps, on, off, on / off, "agent-steps/s",
+                     "baseline: the same case with the filter off")]
+
+
 def simulator_rows(quick: bool = False, cases: tuple[str, ...] = CASES) -> list[BenchRow]:
     """The simulator cases named in ``cases``, one row per backend and one for the
     baseline."""
@@ -229,6 +249,13 @@ def simulator_rows(quick: bool = False, cases: tuple[str, ...] = CASES) -> list[
         steps = 3 if quick else 10
         rows += _case_rows(case, batch_scenario(sampled), 1000, steps, 3 if quick else 10,
                            None, backends)
+    if numba_available():
+        if "batch 1000 x N=20 filter" in cases:
+            rows += _filter_rows("batch 1000 x N=20 filter", batch_scenario(), 1000,
+                                 3 if quick else 10)
+        if "swarm N=1000 filter" in cases:
+            rows += _filter_rows("swarm N=1000 filter", bench_scenario(1000), 1,
+                                 10 if quick else 40)
     return rows
 
 

@@ -6,6 +6,6 @@ from __future__ import annotations
 SWARM_SIZES = (10, 100, 1000, 10_000, 100_000)
 #: Every simulator case by name.
 CASES = (*(f"swarm N={n}" for n in SWARM_SIZES), "batch 1000 x N=20",
-         "batch 1000 x N=20 sampled")
+         "batch 1000 x N=20 sampled", "batch 1000 x N=20 filter", "swarm N=1000 filter")
 
 __all__ = ["CASES", "SWARM_SIZES"]

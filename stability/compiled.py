@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -193,7 +194,7 @@ def encounter_drift() -> Callable[..., tuple[np.ndarray, np.ndarray]]:
     return sp.lambdify(args, exprs, modules="numpy", cse=True)
 
 
-def encounter_jax() -> tuple[Callable[..., object], Callable[..., object]]:
+def encounter_jax() -> tuple[Callable[..., Any], Callable[..., Any]]:
     """``(drift(state, s), control(state, s))`` of the derived nondimensional encounter for
     JAX (the reachability solver): the 3-vector drift and the 3 x 2 control matrix."""
     from swarmstab.derivations.encounter import STATE_ND, derive_encounter, s

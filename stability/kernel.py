@@ -33,7 +33,6 @@ import numpy as np
 from numba import njit, prange
 
 from swarmstab.stability.kernel_kinematics import agent_rates
-from swarmstab.stability.kernel_safety import safety_turn
 from swarmstab.stability.kernel_math import (
     LANES,
     atan,
@@ -43,6 +42,7 @@ from swarmstab.stability.kernel_math import (
     lane_buffer,
     sincos_rows,
 )
+from swarmstab.stability.kernel_safety import safety_turn
 
 #: Names of the float parameters, in the order of ``prm``.
 PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h", "boundary_v",

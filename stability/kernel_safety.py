@@ -46,7 +46,7 @@ def _lookup(table: np.ndarray, r_lo: float, r_hi: float, r: float, a1: float, a2
     dr = (r_hi - r_lo) / (n_r - 1)
     da = TWO_PI / n_a
     pr = (min(max(r, r_lo), r_hi) - r_lo) / dr
-    i0 = min(int(math.floor(pr)), n_r - 2)
+    i0 = min(int(pr), n_r - 2)  # pr >= 0: truncation is the floor
     wr = pr - i0
     p1 = (a1 + PI) / da
     p2 = (a2 + PI) / da
@@ -83,7 +83,7 @@ def safety_turn(i: int, eta_r: float, S: np.ndarray, nbr: np.ndarray, cand: np.n
     ``(2, >= count)`` work array for the constraints, ``vals`` one of 4 for a lookup.
     """
     L, r_lo, r_hi = sprm[0], sprm[1], sprm[2]
-    err, margin, gamma = sprm[3], sprm[4], sprm[5]
+    err, gamma = sprm[3], sprm[5]
     mode, s, dz_limit, eta_max = int(sprm[6]), sprm[7], sprm[8], sprm[9]
     px, py, pz, psi_i = S[0, i], S[1, i], S[2, i], S[3, i]
     dense = n_cand < 0
@@ -105,7 +105,7 @@ def safety_turn(i: int, eta_r: float, S: np.ndarray, nbr: np.ndarray, cand: np.n
         a1 = _wrap(psi_i - los)
         a2 = _wrap(nbr[j, 6] - los)
         _lookup(table, r_lo, r_hi, r, a1, a2, vals)
-        h = vals[0] - err - margin
+        h = vals[0] - err
         r_dot, los_dot = encounter_drift(max(r, r_lo), math.sin(a1), math.cos(a1),
                                          math.sin(a2), math.cos(a2), s)
         drift = vals[1] * r_dot - (vals[2] + vals[3]) * los_dot

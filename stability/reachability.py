@@ -178,8 +178,8 @@ def check_grid(n: Any, r_c: float, s: float, mode: str) -> int:
     if across < MIN_CELLS_ACROSS:
         raise InputError(f"grid = {n} is too coarse for the collision radius: its coarsest grid "
                          f"({coarse} nodes) has {across:.2f} range cells across the collision "
-                         f"circle (r_c = {r_c:.4g} turn radii); at least {MIN_CELLS_ACROSS:g} are needed "
-                         f"(raise --grid or --radius)")
+                         f"circle (r_c = {r_c:.4g} turn radii); at least "
+                         f"{MIN_CELLS_ACROSS:g} are needed (raise --grid or --radius)")
     return n
 
 
@@ -300,7 +300,7 @@ def encounter_dynamics(mode: str, s: float) -> Any:
     lo = [-1.0, -1.0] if both else [-1.0]
     d_bound = 1.0 if mode == "adversarial" else 0.0
 
-    class Encounter(hj.ControlAndDisturbanceAffineDynamics):  # type: ignore[misc, name-defined]
+    class Encounter(hj.ControlAndDisturbanceAffineDynamics):  # type: ignore[name-defined]
         def __init__(self) -> None:
             super().__init__("max", "min",
                              hj.sets.Box(jnp.array(lo), -jnp.array(lo)),
@@ -369,19 +369,24 @@ def solve_table(r_c: float, mode: str, s: float = 1.0, n: int = DEFAULT_GRID,
 
 # --- the store --------------------------------------------------------------------------------
 def store_dir() -> Path:
-    """Directory of the value tables (the derivation store's root, ``reachability/``).
+    """Directory of the value tables: ``$SWARMSTAB_TABLE_DIR`` if set, else ``reachability/``
+    under the derivation store's root (``$SWARMSTAB_CACHE_DIR`` or the user cache directory),
+    in a folder named by the key.
 
     The key is a hash of this module and the derivation version, not of the solver's version,
     so that a simulator without JAX reads the tables written where JAX was installed.
     """
-    root = os.environ.get("SWARMSTAB_CACHE_DIR")
+    root = os.environ.get("SWARMSTAB_TABLE_DIR")
     if not root:
-        import platformdirs
+        cache = os.environ.get("SWARMSTAB_CACHE_DIR")
+        if not cache:
+            import platformdirs
 
-        root = platformdirs.user_cache_dir("swarmstab", appauthor=False)
+            cache = platformdirs.user_cache_dir("swarmstab", appauthor=False)
+        root = str(Path(cache) / "reachability")
     h = hashlib.sha256(Path(__file__).read_bytes())
     h.update(derivation_version().encode())
-    return Path(root) / "reachability" / h.hexdigest()[:16]
+    return Path(root) / h.hexdigest()[:16]
 
 
 def _entry(r_c: float, mode: str, s: float, n: int, accuracy: str) -> Path:
@@ -570,7 +575,7 @@ def unsafe_slices(result: UnsafeSetResult, headings_deg: tuple[float, ...] = SLI
         a2 = math.pi - np.remainder(math.pi - (math.radians(rel) - bearing), 2 * math.pi)
         h = interpolate(packed, tab.r_lo, tab.r_hi, R.ravel(), a1.ravel(), a2.ravel())[0]
         h = np.where(R.ravel() <= tab.r_hi, h, 1.0).reshape(R.shape)
-        lines = contourpy.contour_generator(xs, xs, h).lines(0.0)
+        lines: Any = contourpy.contour_generator(xs, xs, h).lines(0.0)
         out.append({"heading_deg": rel, "lines": [np.round(seg, 2).tolist() for seg in lines]})
     return out
 

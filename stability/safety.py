@@ -7,22 +7,23 @@ delta_psi_2)`` (this UAV is UAV 1; the perceived offset, as the rules see it) an
 ``h`` of the scenario's ``safety_mode`` (:mod:`swarmstab.stability.reachability`, read from
 the store: no JAX at run time), trilinear in the table and its central-difference gradient.
 
-Let ``h~ = h - e - m`` with ``e`` the grid's error bound and ``m = safety_margin / L``: the
-superlevel set ``h >= e + m`` is the set of states from which the pair can keep clear of a
-collision circle ``m`` larger, so the filter keeps the pair ``m`` metres clear of the tube on
-top of the grid's error. Every pair within the table's range ``r < r_hi`` gives the affine
+The value is that of a collision circle inflated by the margin and the perception error,
+``R_f = R_c + safety_margin + safety_noise_factor * sigma`` (the perceived positions of the
+others are off by the noise, of standard deviation ``sigma`` per axis), and ``h~ = h - e`` with
+``e`` the grid's error bound: the filter keeps each pair out of the tube of ``R_f`` with the
+grid's error to spare. Every pair within the table's range ``r < r_hi`` gives the affine
 constraint on this UAV's turn ``u = eta_H / eta_H_max``
 
     a + b u >= -gamma h~,    b = dh/d delta_psi_1,
     a = dh/dr r' - (dh/d delta_psi_1 + dh/d delta_psi_2) psi'      (the drift's part)
 
 (the Hamiltonian is affine in the controls; ``r'`` and ``psi'`` are the derived drift,
-:func:`swarmstab.stability.compiled.encounter_drift`), with the other UAV's part by mode (a constraint binds only where ``gamma h~`` is below the
-largest ``|dh/dt|``, about ``1 + s``: pairs far outside the tube are never constrained):
-``non-cooperative`` takes it as holding its course (no term), ``adversarial`` at its worst
-(``-|dh/d delta_psi_2| / s``), ``cooperative`` as doing its own half: each UAV of the pair
-enforces half of the drift and of ``gamma h~``, so that the two constraints add up to the
-pair's.
+:func:`swarmstab.stability.compiled.encounter_drift`), with the other UAV's part by mode (a
+constraint binds only where ``gamma h~`` is below the largest ``|dh/dt|``, about ``1 + s``:
+pairs far outside the tube are never constrained): ``non-cooperative`` takes it as holding
+its course (no term), ``adversarial`` at its worst (``-|dh/d delta_psi_2| / s``),
+``cooperative`` as doing its own half: each UAV of the pair enforces half of the drift and of
+``gamma h~``, so that the two constraints add up to the pair's.
 
 The command is the one closest to ``u_r = eta_r / eta_H_max`` in the intersection of the
 constraints' intervals and ``[-1, 1]`` (the load-factor limit); where they conflict, it is the
@@ -55,7 +56,7 @@ BISECTIONS = 50
 #: Codes of the modes in the kernel.
 MODE_CODES = {"cooperative": 0, "non-cooperative": 1, "adversarial": 2}
 #: Names of the filter's scalar parameters, in the order of :attr:`FilterTable.params`.
-FILTER_PARAMS = ("turn_radius", "r_lo", "r_hi", "error", "margin", "gamma", "mode", "s",
+FILTER_PARAMS = ("turn_radius", "r_lo", "r_hi", "error", "radius", "gamma", "mode", "s",
                  "dz_limit", "eta_H_max")
 
 
@@ -70,8 +71,8 @@ class FilterTable:
         ``dh/da2``), nondimensional (:meth:`~swarmstab.stability.reachability.ValueTable.
         packed`).
     params
-        The scalars :data:`FILTER_PARAMS` (lengths in turn radii, but ``turn_radius`` in m and
-        ``dz_limit`` in m).
+        The scalars :data:`FILTER_PARAMS` (lengths in turn radii, but ``turn_radius``,
+        ``radius`` and ``dz_limit`` in m).
     """
 
     table: np.ndarray
@@ -81,20 +82,26 @@ class FilterTable:
         return float(self.params[FILTER_PARAMS.index(name)])
 
 
-@functools.lru_cache(maxsize=8)
-def encounter_filter_table(V: float, eta_H_max: float, R_c: float, mode: str, grid: int,
-                           margin: float, gamma: float, theta_max_deg: float,
-                           dims: int) -> FilterTable:
-    """The filter's table of an encounter (:func:`filter_table` of a scenario's values)."""
-    params = EncounterParams(V=V, eta_H_max=eta_H_max, R_c=R_c)
+def filter_radius(sc: Scenario) -> float:
+    """The collision radius of the filter's table: ``R_c + safety_margin +
+    safety_noise_factor * sigma`` (m)."""
+    return sc.collision_radius + sc.safety_margin + sc.safety_noise_factor * sc.sigma
+
+
+@functools.lru_cache(maxsize=16)
+def encounter_filter_table(V: float, eta_H_max: float, R_f: float, mode: str, grid: int,
+                           gamma: float, theta_max_deg: float, dims: int) -> FilterTable:
+    """The filter's table of an encounter of collision radius ``R_f`` (:func:`filter_table`
+    of a scenario's values)."""
+    params = EncounterParams(V=V, eta_H_max=eta_H_max, R_c=R_f)
     result = unsafe_set(params, mode, grid)
     tab = result.table
     L = params.turn_radius
     tube_seconds = tab.horizon * params.time_unit
-    dz_limit = (R_c + 2.0 * V * math.sin(math.radians(theta_max_deg)) * tube_seconds
+    dz_limit = (R_f + 2.0 * V * math.sin(math.radians(theta_max_deg)) * tube_seconds
                 if dims == 3 else math.inf)
     values = {"turn_radius": L, "r_lo": tab.r_lo, "r_hi": tab.r_hi,
-              "error": result.error_bound, "margin": margin / L, "gamma": gamma,
+              "error": result.error_bound, "radius": R_f, "gamma": gamma,
               "mode": float(MODE_CODES[mode]), "s": params.s, "dz_limit": dz_limit,
               "eta_H_max": eta_H_max}
     return FilterTable(tab.packed(), np.array([values[n] for n in FILTER_PARAMS]))
@@ -102,9 +109,8 @@ def encounter_filter_table(V: float, eta_H_max: float, R_c: float, mode: str, gr
 
 def filter_table(sc: Scenario) -> FilterTable:
     """The filter's table for ``sc`` (the store's, or solved once and stored: needs JAX then)."""
-    return encounter_filter_table(sc.V, sc.eta_H_max, sc.collision_radius, sc.safety_mode,
-                         sc.safety_grid, sc.safety_margin, sc.safety_gamma, sc.theta_max_deg,
-                         sc.dims)
+    return encounter_filter_table(sc.V, sc.eta_H_max, filter_radius(sc), sc.safety_mode,
+                                  sc.safety_grid, sc.safety_gamma, sc.theta_max_deg, sc.dims)
 
 
 def interpolate(table: np.ndarray, r_lo: float, r_hi: float, r: np.ndarray, a1: np.ndarray,
@@ -143,7 +149,7 @@ def pair_constraints(ft: FilterTable, dx: np.ndarray, dy: np.ndarray, dz: np.nda
     headings.
     """
     L, r_lo, r_hi = ft.param("turn_radius"), ft.param("r_lo"), ft.param("r_hi")
-    err, margin, gamma = ft.param("error"), ft.param("margin"), ft.param("gamma")
+    err, gamma = ft.param("error"), ft.param("gamma")
     mode, s = int(ft.param("mode")), ft.param("s")
     r = np.hypot(dx, dy) / L
     near = (r < r_hi) & (np.abs(dz) <= ft.param("dz_limit"))
@@ -151,7 +157,7 @@ def pair_constraints(ft: FilterTable, dx: np.ndarray, dy: np.ndarray, dz: np.nda
     a1 = wrap(psi_i - los)
     a2 = wrap(psi_j - los)
     v = interpolate(ft.table, r_lo, r_hi, r, a1, a2)
-    h = v[0] - err - margin
+    h = v[0] - err
     active = near
     r_dot, los_dot = encounter_drift()(np.maximum(r, r_lo), np.sin(a1), np.cos(a1),
                                        np.sin(a2), np.cos(a2), s)
@@ -218,4 +224,5 @@ def filter_commands(ft: FilterTable, eta_H: np.ndarray, I: np.ndarray, J: np.nda
 
 
 __all__ = ["BISECTIONS", "FILTER_PARAMS", "MODE_CODES", "FilterTable",
-           "encounter_filter_table", "filter_commands", "filter_table", "interpolate", "pair_constraints", "solve_turn"]
+           "encounter_filter_table", "filter_commands", "filter_radius", "filter_table",
+           "interpolate", "pair_constraints", "solve_turn"]

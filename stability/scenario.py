@@ -212,13 +212,17 @@ class Scenario:
         ``all-pairs`` or ``kdtree``.
     record_every
         Steps between recorded frames.
-    safety, safety_mode, safety_margin, safety_gamma, safety_grid
+    safety, safety_mode, safety_margin, safety_noise_factor, safety_gamma, safety_grid
         The safety filter over the rules' turn command (:mod:`swarmstab.stability.safety`):
         ``none`` or ``hj`` (the Hamilton-Jacobi value table of the pairwise encounter in mode
-        ``safety_mode``, on a ``safety_grid``-node grid). The filter keeps every sensed pair
-        ``safety_margin`` (m) clear of the unsafe set on top of the grid's error bound, by the
-        constraint ``dh/dt >= -safety_gamma h`` on the UAV's turn (``h``: the value less the
-        error bound and the margin; ``safety_gamma`` in units of ``eta_H_max / V``).
+        ``safety_mode``, on a ``safety_grid``-node grid). The table's collision radius is
+        ``collision_radius + safety_margin + safety_noise_factor * sigma`` (m: the perceived
+        positions are off by the noise); the filter keeps every sensed pair out of its tube,
+        with the grid's error bound to spare, by the constraint ``dh/dt >= -safety_gamma h``
+        on the UAV's turn (``safety_gamma`` in units of ``eta_H_max / V``). The default mode
+        is ``non-cooperative``: in swarms each UAV then keeps clear of every other one as if
+        it held its course, which held up better than sharing the avoidance
+        (``cooperative``) in dense encounters (the release note has the counts).
     """
 
     name: str = "custom"
@@ -266,9 +270,10 @@ class Scenario:
     dense_limit: int = 256
     record_every: int = 10
     safety: str = "none"
-    safety_mode: str = "cooperative"
+    safety_mode: str = "non-cooperative"
     safety_margin: float = 5.0
-    safety_gamma: float = 2.0
+    safety_noise_factor: float = 1.0
+    safety_gamma: float = 1.0
     safety_grid: int = 48
 
     #: kind of range (:data:`swarmstab.stability.checks.RANGES`) of each numeric field
@@ -279,7 +284,8 @@ class Scenario:
         "eta_H_max": "acceleration", "eta_V_max": "acceleration", "theta_max_deg": "pitch_limit",
         "sigma": "noise", "z_offset": "coordinate", "y_offset": "coordinate", "dt": "time_step",
         "horizon": "duration", "redraw_interval": "duration", "collision_radius": "range",
-        "safety_margin": "length", "safety_gamma": "positive_weight",
+        "safety_margin": "length", "safety_noise_factor": "weight",
+        "safety_gamma": "positive_weight",
     }
     #: options of each choice field
     CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
@@ -393,7 +399,8 @@ class Scenario:
 
         try:
             params = EncounterParams(V=self.V, eta_H_max=self.eta_H_max,
-                                     R_c=self.collision_radius)
+                                     R_c=self.collision_radius + self.safety_margin
+                                     + self.safety_noise_factor * self.sigma)
         except InputError as err:
             raise InputError(f"safety = 'hj': {err}") from None
         check_grid(self.safety_grid, params.r_c, params.s, self.safety_mode)

@@ -1,10 +1,15 @@
 """Experiment: the safety filter shown in simulation, pairs and swarms, against the rules alone.
 
-Three kinds of task:
+Four kinds of task:
+
+* ``unsafe-set``: each mode's unsafe set at the presets' encounter (V = 20 m/s, 0.5 g,
+  R_c = 10 m) on the default grids: head-on distance (with its exact value), guaranteed range,
+  their convergence over three grids, and slices of the set for the report's figure.
 
 * ``pairs``: random pair states outside a mode's unsafe set (its value less the grid's error
-  bound and the filter's margin above zero, within the table's range), integrated in the
-  inertial kinematics (1)-(5) with UAV 1 commanding the worst nominal turn (pursuing UAV 2 at
+  bound above zero, within the table's range), integrated in the
+  inertial kinematics (1)-(5) (the filter's table of ``R_c`` plus its margin) with UAV 1
+  commanding the worst nominal turn (pursuing UAV 2 at
   the limit) through the filter, and UAV 2 in the worst behaviour of the mode: holding its
   course (``non-cooperative``), running the same filter with the same nominal pursuit
   (``cooperative``), or turning at the limit down the gradient of ``h`` (``adversarial``, the
@@ -31,8 +36,11 @@ from typing import Any
 
 import numpy as np
 
+from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.stability.angles import wrap
 from swarmstab.stability.compiled import agent_kinematics
+from swarmstab.stability.integrate import rk4_step
+from swarmstab.stability.reachability import EncounterParams, unsafe_set, unsafe_slices
 from swarmstab.stability.safety import (
     encounter_filter_table,
     interpolate,
@@ -63,10 +71,21 @@ TEXT_COLUMNS = (("case", "case"), ("safety", "safety"), ("runs", "runs"),
                 ("heading dev. (deg)", "heading_deviation_deg"))
 
 
-def _table(mode: str, grid: int | None = None) -> Any:
+def _table(mode: str, radius: float, grid: int | None = None) -> Any:
+    """The filter's table of the pair tests (collision radius ``radius``; default grid)."""
     d = DEFAULTS
-    return encounter_filter_table(V, ETA_MAX, R_C, mode, grid or d.safety_grid, d.safety_margin,
-                         d.safety_gamma, d.theta_max_deg, 2)
+    return encounter_filter_table(V, ETA_MAX, radius, mode, grid or d.safety_grid,
+                                  d.safety_gamma, d.theta_max_deg, 2)
+
+
+def unsafe_set_case(mode: str) -> list[Row]:
+    """The unsafe set of one mode: the figures of ``swarmstab safety --json`` and slices."""
+    res = unsafe_set(EncounterParams(V=V, eta_H_max=ETA_MAX, R_c=R_C), mode,
+                     DEFAULTS.safety_grid)
+    row = {k: v for k, v in res.as_dict().items() if k not in ("solve_seconds", "cached")}
+    row.update({"case": f"unsafe-set-{mode}", "kind": "unsafe-set", "safety": None,
+                "runs": None, "slices": unsafe_slices(res)})
+    return [row]
 
 
 def _pursuit(p_self: np.ndarray, psi_self: float, p_other: np.ndarray) -> float:
@@ -131,40 +150,50 @@ def _pair_run(mode: str, ft: Any, state: tuple[float, float, float], horizon: fl
         return out
 
     closest = math.inf
-    for _ in range(int(round(horizon / PAIR_DT))):
+    for _ in range(round(horizon / PAIR_DT)):
         closest = min(closest, float(np.hypot(*(X[1, :2] - X[0, :2]))))
-        k1 = rates(X)
-        k2 = rates(X + 0.5 * PAIR_DT * k1)
-        k3 = rates(X + 0.5 * PAIR_DT * k2)
-        k4 = rates(X + PAIR_DT * k3)
-        X = X + (PAIR_DT / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
+        X = rk4_step(rates, X, PAIR_DT)
         X[:, 3] = wrap(X[:, 3])
     return min(closest, float(np.hypot(*(X[1, :2] - X[0, :2]))))
 
 
-def _sample_states(ft: Any, count: int, seed: int, inside: bool) -> list[tuple[float, ...]]:
-    """``count`` pair states ``(r, a1, a2)``: outside the inflated tube (value less error bound
-    and margin above zero) or, with ``inside``, inside the tube by more than the error bound
-    and beyond ``r_c``."""
+#: How deep inside the adversarial set the tightness test starts: the value below
+#: ``-INSIDE_DEPTH r_c`` (the grid's own verdict that the closest approach under optimal play
+#: is within half the collision radius).
+INSIDE_DEPTH = 0.5
+
+
+def _sample_states(ft: Any, count: int, seed: int,
+                   inside: bool) -> list[tuple[float, float, float]]:
+    """``count`` pair states ``(r, a1, a2)``: outside the tube (value less the error bound above
+    zero) or, with ``inside``, deeper than :data:`INSIDE_DEPTH` in the tube and beyond the
+    collision radius ``R_c``."""
     rng = np.random.default_rng(seed)
     r_lo, r_hi = ft.param("r_lo"), ft.param("r_hi")
     r_c = R_C / ft.param("turn_radius")
-    err, margin = ft.param("error"), ft.param("margin")
-    out: list[tuple[float, ...]] = []
-    while len(out) < count:
+    err = ft.param("error")
+    out: list[tuple[float, float, float]] = []
+    for _ in range(1000):
         r = rng.uniform(r_c, 0.9 * r_hi, 256)
         a1 = rng.uniform(-math.pi, math.pi, 256)
         a2 = rng.uniform(-math.pi, math.pi, 256)
         h = interpolate(ft.table, r_lo, r_hi, r, a1, a2)[0]
-        keep = (h < -err) & (r > 1.05 * r_c) if inside else h - err - margin > 0
+        keep = (h < -INSIDE_DEPTH * r_c) & (r > 1.05 * r_c) if inside \
+            else h - err > 0
         out += [(float(x), float(y), float(z)) for x, y, z in
                 zip(r[keep], a1[keep], a2[keep], strict=True)]
-    return out[:count]
+        if len(out) >= count:
+            return out[:count]
+    raise CheckFailedError(f"found {len(out)} of {count} pair states "
+                           f"{'inside' if inside else 'outside'} the unsafe set in 256000 draws")
 
 
-def pair_case(mode: str, count: int, seed: int, inside: bool = False) -> list[Row]:
-    """Pair states of one mode under the filter (or, ``inside``, under optimal play)."""
-    ft = _table(mode)
+def pair_case(mode: str, count: int, seed: int, inside: bool = False,
+              grid: int | None = None) -> list[Row]:
+    """Pair states of one mode under the filter (or, ``inside``, under optimal play); ``grid``
+    overrides the default grid."""
+    # outside: the filter's own table (R_c plus its margin); inside: the unsafe set of R_c
+    ft = _table(mode, R_C if inside else R_C + DEFAULTS.safety_margin, grid)
     horizon = PAIR_HORIZON
     states = _sample_states(ft, count, seed, inside)
     policy = "optimal" if inside else "filter"
@@ -278,10 +307,12 @@ def swarm_cases(quick: bool = False) -> list[str]:
 
 
 def tasks(quick: bool = False) -> list[Task]:
-    """Pairs of every mode (and the adversarial set from inside), the swarm cases with the
-    filter on and off, and the stress cases."""
+    """The unsafe sets, pairs of every mode (and the adversarial set from inside), the swarm
+    cases with the filter on and off, and the stress cases."""
     count = 6 if quick else 40
-    out = [Task(f"pairs-{m},count={count}", pair_case, dict(mode=m, count=count, seed=1))
+    out = [Task(f"unsafe-set-{m}", unsafe_set_case, dict(mode=m))
+           for m in ("cooperative", "non-cooperative", "adversarial")]
+    out += [Task(f"pairs-{m},count={count}", pair_case, dict(mode=m, count=count, seed=1))
            for m in ("cooperative", "non-cooperative", "adversarial")]
     out.append(Task(f"pairs-adversarial-inside,count={count}", pair_case,
                     dict(mode="adversarial", count=count, seed=2, inside=True)))
@@ -299,4 +330,4 @@ def tasks(quick: bool = False) -> list[Task]:
 
 
 __all__ = ["TEXT_COLUMNS", "pair_case", "stress_scenario", "swarm_case", "swarm_cases",
-           "swarm_scenario", "tasks"]
+           "swarm_scenario", "tasks", "unsafe_set_case"]

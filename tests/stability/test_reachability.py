@@ -15,6 +15,7 @@ import pytest
 from swarmstab.derivations.errors import InputError
 from swarmstab.stability import reachability as rc
 from swarmstab.stability.compiled import agent_kinematics
+from swarmstab.stability.integrate import rk4_step
 
 pytest.importorskip("hj_reachability")
 
@@ -38,11 +39,7 @@ def _closest(d: float, s: float, mode: str, u1: float, horizon: float) -> float:
 
     for _ in range(int(horizon / dt)):
         best = min(best, float(np.hypot(*(X[1, :2] - X[0, :2]))))
-        k1 = f(X)
-        k2 = f(X + 0.5 * dt * k1)
-        k3 = f(X + 0.5 * dt * k2)
-        k4 = f(X + dt * k3)
-        X = X + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        X = rk4_step(f, X, dt)
     return best
 
 

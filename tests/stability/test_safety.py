@@ -130,3 +130,21 @@ def test_filter_removes_the_rules_collisions_in_the_head_on_preset():
     assert on.collisions.sum() == 0
     assert np.all(on.min_separation >= sc.collision_radius + sc.safety_margin * 0.9)
     assert np.all(on.overrides > 0)
+
+
+def test_kernel_encounter_module_is_what_the_generator_writes(rng):
+    from pathlib import Path
+
+    from swarmstab.stability import compiled
+    from swarmstab.stability.kernel_encounter import encounter_drift
+
+    path = Path(compiled.__file__).with_name("kernel_encounter.py")
+    assert path.read_text() == compiled.encounter_module_source()
+    ref = compiled.encounter_drift()
+    for _ in range(20):
+        r, a1, a2, s = rng.uniform(0.05, 3), rng.uniform(-4, 4), rng.uniform(-4, 4), \
+            rng.uniform(0.3, 3)
+        args = (r, math.sin(a1), math.cos(a1), math.sin(a2), math.cos(a2), s)
+        np.testing.assert_allclose(encounter_drift(*args), ref(*args), rtol=1e-14)
+        # and against the encounter's own definition: r' = s cos a2 - cos a1 at zero turn
+        assert abs(encounter_drift(*args)[0] - (s * math.cos(a2) - math.cos(a1))) < 1e-14
