@@ -109,7 +109,8 @@ class CompiledBackend:
             ft = filter_table(scenario)
             self.stable, self.sprm = ft.table, ft.params
         else:  # one signature: a dummy table, never read
-            self.stable, self.sprm = np.zeros((4, 2, 1, 1)), np.zeros(10)
+            self.stable = np.zeros((2, 1, 1, 4), dtype=np.float32)
+            self.sprm = np.zeros(10)
 
     @property
     def X(self) -> np.ndarray:

@@ -42,6 +42,8 @@ from swarmstab.stability.kernel_math import (
     lane_buffer,
     sincos_rows,
 )
+from swarmstab.stability.kernel_math import rem2pi as _rem2pi
+from swarmstab.stability.kernel_math import wrap as _wrap
 from swarmstab.stability.kernel_safety import safety_turn
 
 #: Names of the float parameters, in the order of ``prm``.
@@ -87,26 +89,6 @@ _S30 = np.uint64(30)
 _S27 = np.uint64(27)
 _S31 = np.uint64(31)
 _S11 = np.uint64(11)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _rem2pi(x: float) -> float:
-    """``numpy.remainder(x, 2 pi)``, bit for bit, without ``fmod`` on ``(-2 pi, 4 pi)``: there
-    ``fmod(x, 2 pi)`` is ``x`` or (Sterbenz) the exact ``x - 2 pi``, and the sign fix-up of
-    the remainder adds ``2 pi`` to a negative ``x``."""
-    if 0.0 <= x < TWO_PI:
-        return x
-    if -TWO_PI < x < 0.0:
-        return x + TWO_PI
-    if TWO_PI <= x < 2.0 * TWO_PI:
-        return x - TWO_PI
-    return np.remainder(x, TWO_PI)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _wrap(a: float) -> float:
-    """:func:`swarmstab.stability.angles.wrap`, bit for bit."""
-    return PI - _rem2pi(PI - a)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -811,8 +793,8 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
                                      theta_ref, cand_buf, n_c, lo_c, prm_t, iprm_t,
                                      nom_t, alien_t, used_t, turn, lanes, scores)
             if safe_on:
-                eh, changed = safety_turn(i, eh, Y, nbr, cand_buf, n_c, lo_c, prm_t[2],
-                                          stable, sprm, cons, vals)
+                eh, changed = safety_turn(i, eh, Y, trig[0, i], trig[1, i], nbr, cand_buf,
+                                          n_c, lo_c, prm_t[2], stable, sprm, cons, vals)
                 if changed and stage == 0:
                     overrides[i] += 1
             eta[0, i] = eh

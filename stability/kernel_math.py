@@ -235,6 +235,29 @@ def sincos_rows(x: np.ndarray, sin_out: np.ndarray, cos_out: np.ndarray) -> None
             cos_out[t] = math.cos(x[t])
 
 
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def rem2pi(x: float) -> float:
+    """``numpy.remainder(x, 2 pi)``, bit for bit, without ``fmod`` on ``(-2 pi, 4 pi)``: there
+    ``fmod(x, 2 pi)`` is ``x`` or (Sterbenz) the exact ``x - 2 pi``, and the sign fix-up of
+    the remainder adds ``2 pi`` to a negative ``x``."""
+    if 0.0 <= x < TWO_PI:
+        return x
+    if -TWO_PI < x < 0.0:
+        return x + TWO_PI
+    if TWO_PI <= x < 2.0 * TWO_PI:
+        return x - TWO_PI
+    return np.remainder(x, TWO_PI)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def wrap(a: float) -> float:
+    """:func:`swarmstab.stability.angles.wrap`, bit for bit."""
+    return math.pi - rem2pi(math.pi - a)
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def hypot(x: float, y: float) -> float:
     """``sqrt(x^2 + y^2)`` (no overflow scaling: the kernel's arguments are far from it)."""
@@ -242,4 +265,4 @@ def hypot(x: float, y: float) -> float:
 
 
 __all__ = ["LANES", "SINCOS_LIMIT", "atan", "atan2", "atan2_finite", "atan2_lanes",
-           "atan_positive", "hypot", "lane_buffer", "sincos", "sincos_rows"]
+           "atan_positive", "hypot", "lane_buffer", "rem2pi", "sincos", "sincos_rows", "wrap"]

@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from swarmstab.stability.kernel_encounter import encounter_drift
-from swarmstab.stability.kernel_math import atan2, hypot
+from swarmstab.stability.kernel_math import atan2, hypot, wrap
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -33,16 +33,12 @@ BISECTIONS = 50
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _wrap(a: float) -> float:
-    """:func:`swarmstab.stability.angles.wrap` (``pi - ((pi - a) mod 2 pi)``)."""
-    return PI - np.remainder(PI - a, TWO_PI)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def _lookup(table: np.ndarray, r_lo: float, r_hi: float, r: float, a1: float, a2: float,
             out: np.ndarray) -> None:
-    """``out[0:4]``: the trilinear value and gradient of ``table`` at ``(r, a1, a2)``."""
-    n_r, n_a = table.shape[1], table.shape[2]
+    """``out[0:4]``: the trilinear value and gradient of ``table`` (``(n_r, n_a, n_a, 4)``)
+    at ``(r, a1, a2)``, the corners summed in the order of
+    :func:`swarmstab.stability.safety.interpolate`."""
+    n_r, n_a = table.shape[0], table.shape[1]
     dr = (r_hi - r_lo) / (n_r - 1)
     da = TWO_PI / n_a
     pr = (min(max(r, r_lo), r_hi) - r_lo) / dr
@@ -69,18 +65,22 @@ def _lookup(table: np.ndarray, r_lo: float, r_hi: float, r: float, a1: float, a2
                 ll = l1 if dl == 1 else l0
                 wl = w2 if dl == 1 else 1.0 - w2
                 w = wi * wj * wl
+                node = table[i0 + di, jj, ll]
                 for q in range(4):
-                    out[q] += w * table[q, i0 + di, jj, ll]
+                    out[q] += w * node[q]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def safety_turn(i: int, eta_r: float, S: np.ndarray, nbr: np.ndarray, cand: np.ndarray,
-                n_cand: int, cand_lo: int, rho: float, table: np.ndarray, sprm: np.ndarray,
-                cons: np.ndarray, vals: np.ndarray) -> tuple[float, bool]:
-    """``(eta_H, changed)`` of UAV ``i``: the filtered rules' command ``eta_r``.
+def safety_turn(i: int, eta_r: float, S: np.ndarray, cos_psi: float, sin_psi: float,
+                nbr: np.ndarray, cand: np.ndarray, n_cand: int, cand_lo: int, rho: float,
+                table: np.ndarray, sprm: np.ndarray, cons: np.ndarray,
+                vals: np.ndarray) -> tuple[float, bool]:
+    """``(eta_H, changed)`` of UAV ``i`` (heading's cosine and sine ``cos_psi``, ``sin_psi``):
+    the filtered rules' command ``eta_r``.
 
-    The candidates are those of :func:`swarmstab.stability.kernel.uav_command`; ``cons`` is a
-    ``(2, >= count)`` work array for the constraints, ``vals`` one of 4 for a lookup.
+    The candidates are those of :func:`swarmstab.stability.kernel.uav_command` (``nbr[j]``:
+    :data:`swarmstab.stability.kernel.RECORD`); ``cons`` is a ``(2, >= count)`` work array
+    for the constraints, ``vals`` one of 4 for a lookup.
     """
     L, r_lo, r_hi = sprm[0], sprm[1], sprm[2]
     err, gamma = sprm[3], sprm[5]
@@ -95,19 +95,24 @@ def safety_turn(i: int, eta_r: float, S: np.ndarray, nbr: np.ndarray, cand: np.n
             continue
         dx = nbr[j, 0] - px
         dy = nbr[j, 1] - py
-        dz = nbr[j, 2] - pz
-        if math.sqrt(dx * dx + dy * dy + dz * dz) > rho:
+        dh = hypot(dx, dy)
+        r = dh / L
+        if not r < r_hi:  # most candidates: beyond the table, no constraint
             continue
-        r = hypot(dx, dy) / L
-        if not (r < r_hi and abs(dz) <= dz_limit):
+        dz = nbr[j, 2] - pz
+        if not (abs(dz) <= dz_limit and dh > 0.0) or \
+                math.sqrt(dx * dx + dy * dy + dz * dz) > rho:
             continue
         los = atan2(dy, dx)
-        a1 = _wrap(psi_i - los)
-        a2 = _wrap(nbr[j, 6] - los)
+        a1 = wrap(psi_i - los)
+        a2 = wrap(nbr[j, 6] - los)
         _lookup(table, r_lo, r_hi, r, a1, a2, vals)
         h = vals[0] - err
-        r_dot, los_dot = encounter_drift(max(r, r_lo), math.sin(a1), math.cos(a1),
-                                         math.sin(a2), math.cos(a2), s)
+        c_los, s_los = dx / dh, dy / dh
+        c2, s2 = nbr[j, 3], nbr[j, 4]
+        cos1, sin1 = cos_psi * c_los + sin_psi * s_los, sin_psi * c_los - cos_psi * s_los
+        cos2, sin2 = c2 * c_los + s2 * s_los, s2 * c_los - c2 * s_los
+        r_dot, los_dot = encounter_drift(max(r, r_lo), sin1, cos1, sin2, cos2, s)
         drift = vals[1] * r_dot - (vals[2] + vals[3]) * los_dot
         if mode == 0:
             cc = 0.5 * (drift + gamma * h)

@@ -231,9 +231,10 @@ class ValueTable:
         return np.stack([g_r, g_1, g_2])
 
     def packed(self) -> np.ndarray:
-        """``(4, n_r, n_a, n_a)`` float64: the value and its gradient, for the filter."""
-        return np.ascontiguousarray(np.concatenate([self.values[None], self.gradient]),
-                                    dtype=np.float64)
+        """``(n_r, n_a, n_a, 4)`` float32: the value and its gradient at each node, together
+        (one lookup of the filter reads 8 nodes of 16 bytes, not 32 scattered numbers)."""
+        both = np.concatenate([self.values[None], self.gradient])
+        return np.ascontiguousarray(np.moveaxis(both, 0, -1), dtype=np.float32)
 
     def head_on(self) -> float:
         """Smallest range (turn radii) from which a head-on pair (``delta_psi_1 = 0``,

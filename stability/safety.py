@@ -67,9 +67,9 @@ class FilterTable:
     Attributes
     ----------
     table
-        ``(4, n, n, n)``: the value ``h`` and its gradient (``dh/dr``, ``dh/da1``,
-        ``dh/da2``), nondimensional (:meth:`~swarmstab.stability.reachability.ValueTable.
-        packed`).
+        ``(n_r, n_a, n_a, 4)`` float32: the value ``h`` and its gradient (``dh/dr``,
+        ``dh/da1``, ``dh/da2``) at each node, nondimensional
+        (:meth:`~swarmstab.stability.reachability.ValueTable.packed`).
     params
         The scalars :data:`FILTER_PARAMS` (lengths in turn radii, but ``turn_radius``,
         ``radius`` and ``dz_limit`` in m).
@@ -115,11 +115,13 @@ def filter_table(sc: Scenario) -> FilterTable:
 
 def interpolate(table: np.ndarray, r_lo: float, r_hi: float, r: np.ndarray, a1: np.ndarray,
                 a2: np.ndarray) -> np.ndarray:
-    """Trilinear values of the packed ``table`` at ``(r, a1, a2)``: shape ``(4, K)``.
+    """Trilinear values of the packed ``table`` (``(n_r, n_a, n_a, 4)``) at ``(r, a1, a2)``:
+    shape ``(4, K)`` (the value and its three partial derivatives).
 
-    ``r`` is held in ``[r_lo, r_hi]``; the angles are periodic.
+    ``r`` is held in ``[r_lo, r_hi]``; the angles are periodic. The corners are summed in the
+    order of the compiled kernel's lookup (:mod:`swarmstab.stability.kernel_safety`).
     """
-    n_r, n_a = table.shape[1], table.shape[2]
+    n_r, n_a = table.shape[0], table.shape[1]
     dr = (r_hi - r_lo) / (n_r - 1)
     da = 2.0 * math.pi / n_a
     pr = (np.clip(r, r_lo, r_hi) - r_lo) / dr
@@ -132,12 +134,12 @@ def interpolate(table: np.ndarray, r_lo: float, r_hi: float, r: np.ndarray, a1: 
     j0 = f1.astype(np.int64) % n_a
     l0 = f2.astype(np.int64) % n_a
     j1, l1 = (j0 + 1) % n_a, (l0 + 1) % n_a
-    out = np.zeros((4, r.size))
+    out = np.zeros((np.size(r), 4))
     for di, wi in ((0, 1.0 - wr), (1, wr)):
         for jj, wj in ((j0, 1.0 - w1), (j1, w1)):
             for ll, wl in ((l0, 1.0 - w2), (l1, w2)):
-                out += (wi * wj * wl) * table[:, i0 + di, jj, ll]
-    return out
+                out += (wi * wj * wl)[:, None] * table[i0 + di, jj, ll, :]
+    return out.T
 
 
 def pair_constraints(ft: FilterTable, dx: np.ndarray, dy: np.ndarray, dz: np.ndarray,
@@ -151,16 +153,24 @@ def pair_constraints(ft: FilterTable, dx: np.ndarray, dy: np.ndarray, dz: np.nda
     L, r_lo, r_hi = ft.param("turn_radius"), ft.param("r_lo"), ft.param("r_hi")
     err, gamma = ft.param("error"), ft.param("gamma")
     mode, s = int(ft.param("mode")), ft.param("s")
-    r = np.hypot(dx, dy) / L
+    rho = np.hypot(dx, dy)
+    r = rho / L
     near = (r < r_hi) & (np.abs(dz) <= ft.param("dz_limit"))
     los = np.arctan2(dy, dx)
     a1 = wrap(psi_i - los)
     a2 = wrap(psi_j - los)
+    # the relative headings' sines and cosines from the headings' and the LOS's (the kernel
+    # has the headings' at hand): cos(psi - los) = cos psi cos los + sin psi sin los
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c_los, s_los = dx / rho, dy / rho
+    c1, s1 = np.cos(psi_i), np.sin(psi_i)
+    c2, s2 = np.cos(psi_j), np.sin(psi_j)
+    cos1, sin1 = c1 * c_los + s1 * s_los, s1 * c_los - c1 * s_los
+    cos2, sin2 = c2 * c_los + s2 * s_los, s2 * c_los - c2 * s_los
     v = interpolate(ft.table, r_lo, r_hi, r, a1, a2)
     h = v[0] - err
-    active = near
-    r_dot, los_dot = encounter_drift()(np.maximum(r, r_lo), np.sin(a1), np.cos(a1),
-                                       np.sin(a2), np.cos(a2), s)
+    active = near & (rho > 0.0)  # coincident UAVs: no line of sight, no constraint
+    r_dot, los_dot = encounter_drift()(np.maximum(r, r_lo), sin1, cos1, sin2, cos2, s)
     drift = v[1] * r_dot - (v[2] + v[3]) * los_dot
     if mode == MODE_CODES["cooperative"]:
         c = 0.5 * (drift + gamma * h)

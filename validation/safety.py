@@ -22,7 +22,7 @@ Four kinds of task:
   groups, D_min, C_max, heading deviation, the filter's override fraction and Table 1's
   C/CA/GCA.
 * ``stress``: dense random scenarios (two groups of up to 50 UAVs, random headings, offsets
-  and noise).
+  and noise of 0 or 2 m).
 
 A collision that the filter lets happen is reported with its geometry (run, UAV pair, groups),
 never hidden.
@@ -236,7 +236,8 @@ def swarm_scenario(case: str, horizon: float) -> Scenario:
 def stress_scenario(index: int, horizon: float) -> Scenario:
     """A dense random 2D encounter: two groups of 10-50 UAVs (150-400 m spread, 30 m apart),
     random courses crossing at a random angle with a random lateral offset, random
-    avoidance (GCA or ICA) and noise (0-5 m)."""
+    avoidance (GCA or ICA), without noise or with 2 m of it (two levels: each noise level is a
+    value table of its own)."""
     rng = np.random.default_rng(10_000 + index)
     sizes = rng.integers(10, 51, 2)
     spreads = rng.uniform(150.0, 400.0, 2)
@@ -254,7 +255,7 @@ def stress_scenario(index: int, horizon: float) -> Scenario:
               heading_spread_deg=float(rng.uniform(0.0, 60.0)))
     base = PRESETS["gca-2d-head-on" if rng.random() < 0.5 else "ica-2d-case1"]
     return replace(base, name=f"stress-{index}", groups=(a, b), horizon=horizon,
-                   sigma=float(rng.uniform(0.0, 5.0)))
+                   sigma=2.0 * float(rng.integers(0, 2)))
 
 
 def swarm_case(case: str, safety: str, seeds: int, horizon: float) -> list[Row]:

@@ -43,7 +43,8 @@ def test_solve_turn_against_brute_force(rng):
 def test_trilinear_lookup_is_exact_for_multilinear_tables(rng):
     n_r, n_a = 9, 12
     i, j, l_ = np.meshgrid(np.arange(n_r), np.arange(n_a), np.arange(n_a), indexing="ij")
-    tab = np.stack([(1 + 0.3 * i) * (2 - 0.1 * j) * (0.5 + 0.2 * l_) + 0 * q for q in range(4)])
+    tab = np.stack([(1 + 0.3 * i) * (2 - 0.1 * j) * (0.5 + 0.2 * l_) * (1 + q)
+                    for q in range(4)], axis=-1)
     r_lo, r_hi = 0.1, 1.7
     dr, da = (r_hi - r_lo) / (n_r - 1), 2 * math.pi / n_a
     fi = rng.uniform(0, n_r - 1, 200)
@@ -52,7 +53,8 @@ def test_trilinear_lookup_is_exact_for_multilinear_tables(rng):
     got = safety.interpolate(tab, r_lo, r_hi, r_lo + fi * dr, -math.pi + fj * da,
                              -math.pi + fl * da)
     want = (1 + 0.3 * fi) * (2 - 0.1 * fj) * (0.5 + 0.2 * fl)
-    np.testing.assert_allclose(got[0], want, rtol=1e-12)
+    for q in range(4):
+        np.testing.assert_allclose(got[q], (1 + q) * want, rtol=1e-12)
     # periodic: a heading and the same heading plus 2 pi read the same value
     again = safety.interpolate(tab, r_lo, r_hi, r_lo + fi * dr, -math.pi + fj * da - 2 * math.pi,
                                -math.pi + fl * da + 2 * math.pi)
