@@ -54,7 +54,13 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
     sets = [r for r in rows if r["kind"] == "unsafe-set"]
     pairs = [r for r in rows if r["kind"] == "pairs"]
     swarm = [r for r in rows if r["kind"] in dict(KINDS)]
-    rhos = sorted({float(r["rho"]) for r in sensor_rows})
+    from swarmstab.stability.scenario import PRESETS
+    from swarmstab.validation.census import wilson
+
+    # the paper's sensor ranges: section 5's rho sweep and the presets' rho and rho_col
+    rhos = sorted({float(r["rho"]) for r in sensor_rows}
+                  | {v for sc in PRESETS.values() if sc.avoidance != "none"
+                     for v in (sc.rho, sc.collision_range)})
     names = ("r'", r"\delta\psi_1'", r"\delta\psi_2'")
     out: list[Block] = [
         Heading(2, "11. Certified separation"),
@@ -101,7 +107,8 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
     if worst is not None and rhos:
         out.append(Para(
             f"The paper's sensor ranges run from {_g(rhos[0])} m to {_g(rhos[-1])} m (section "
-            f"5's rho and rho_col; ICA's rho_col is rho/2). The largest guaranteed range, "
+            f"5's rho, its sweep of rho, and rho_col, which is rho/2 for ICA: "
+            f"{', '.join(_g(x) for x in rhos)} m). The largest guaranteed range, "
             f"the {worst['mode']} one, is {_g(worst['guaranteed_range'])} m, "
             f"{_g(rhos[0] / worst['guaranteed_range'], 3)} times below the shortest sensor "
             "range: a UAV that reacts from its sensor range on can always keep clear of a "
@@ -130,15 +137,21 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
             sel = [r for r in swarm if r["kind"] == kind and r["safety"] == safety]
             if not sel:
                 continue
+            runs = _sum(sel, "runs")
+            counts = []
+            for name in ("within", "between"):
+                k = _sum(sel, f"runs_with_collision_{name}")
+                lo, hi = wilson(k, runs)
+                counts.append(f"{k} ({_g(k / runs, 2)} [{_g(lo, 2)}, {_g(hi, 2)}])")
             agg.append((label, "rules alone" if safety == "none" else "rules + filter",
-                        str(len(sel)), str(_sum(sel, "runs")),
-                        str(_sum(sel, "runs_with_collision_within")),
-                        str(_sum(sel, "runs_with_collision_between")),
+                        str(len(sel)), str(runs), *counts,
                         _g(_min(sel, "d_min_within"), 3), _g(_min(sel, "d_min_between"), 3),
                         _g(_mean(sel, "override_fraction"), 3), _g(_mean(sel, "c_max"), 4),
                         _g(_mean(sel, "heading_deviation_deg"), 3)))
-    out.append(Table(("cases", "commands", "cases", "runs", "runs with collisions within",
-                      "runs with collisions between", "smallest D_min within (m)",
+    out.append(Table(("kind", "commands", "cases", "runs",
+                      "runs with collisions within (fraction [95% CI])",
+                      "runs with collisions between (fraction [95% CI])",
+                      "smallest D_min within (m)",
                       "smallest D_min between (m)", "override fraction", "mean C_max (m)",
                       "mean heading deviation (deg)"), tuple(agg),
                      caption="Table 11.3. Swarms: every Table 1 and Table 2 cell and every "
@@ -146,9 +159,15 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
     on = [r for r in swarm if r["safety"] == "hj"]
     left = [r for r in on if r["runs_with_collision_within"] or r["runs_with_collision_between"]]
     if left:
-        out.append(Para("Collisions that the filter did not prevent, with their geometry "
-                        "(seed and UAV pairs): " + "; ".join(
-                            f"{r['case']}: {r['collided']}" for r in left) + "."))
+        def where(r: dict) -> str:
+            return ", ".join(f"seed {c['seed']} UAVs " + " and ".join(f"{i}-{j}" for i, j
+                                                                      in c["pairs"])
+                             for c in r["collided"])
+
+        out.append(Para("Collisions that the filter did not prevent, each with its run and the "
+                        "UAV pairs (indices in the scenario's order; `swarmstab simulate` with "
+                        "the case's scenario and seed shows the encounter): " + "; ".join(
+                            f"{r['case']}: {where(r)}" for r in left) + "."))
     else:
         out.append(Para(f"With the filter on, none of the {len(on)} swarm cases "
                         f"({_sum(on, 'runs')} runs) has a collision within or between groups."))
