@@ -34,6 +34,8 @@ METRICS: tuple[tuple[str, str, str], ...] = (
      "original course| of a group"),
     ("pitch_deviation_max_deg", "deg", "pitch deviation: the largest mean |pitch - original "
      "pitch| of a group (3D)"),
+    ("override_fraction", "", "the fraction of UAV-steps at which the safety filter changed "
+     "the rules' turn command (0 without the filter)"),
 )
 
 
@@ -106,6 +108,9 @@ def describe_run(s: dict[str, Any]) -> list[str]:
     lines.append(f"  collisions: {s['collisions_within']} within groups, "
                  f"{s['collisions_between']} between groups; safety {_num(s['safety'])} "
                  f"(fraction of pairs never in collision)")
+    if s.get("override_fraction"):
+        lines.append(f"  safety filter: changed the rules' turn command at "
+                     f"{_num(s['override_fraction'])} of the UAV-steps")
     for reason in s["missing"].values():
         lines.append(f"  note: {reason}")
     lines += [f"  {v}" for v in verdicts(s)]
