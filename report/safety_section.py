@@ -103,17 +103,25 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
                           f"The {r['mode']} unsafe set: where UAV 2 may be, in UAV 1's body "
                           "frame, for the pair to be unable to avoid collision, at four "
                           "relative headings; the black circle is the collision radius."))
-    worst = max(sets, key=lambda r: r["guaranteed_range"]) if sets else None
-    if worst is not None and rhos:
+    if sets and rhos:
+        parts = []
+        for r in sets:
+            reach = r["guaranteed_range"] + r["error_bound"]
+            beyond = [x for x in rhos if x > reach]
+            verdict = ("below every one of them" if len(beyond) == len(rhos) else
+                       "beyond every one of them" if not beyond else
+                       f"below those from {_g(beyond[0])} m on, beyond "
+                       f"{', '.join(_g(x) for x in rhos if x <= reach)} m")
+            parts.append(f"{r['mode']} {_g(r['guaranteed_range'])} m (with its error bound "
+                         f"{_g(reach)} m): {verdict}")
         out.append(Para(
             f"The paper's sensor ranges run from {_g(rhos[0])} m to {_g(rhos[-1])} m (section "
             f"5's rho, its sweep of rho, and rho_col, which is rho/2 for ICA: "
-            f"{', '.join(_g(x) for x in rhos)} m). The largest guaranteed range, "
-            f"the {worst['mode']} one, is {_g(worst['guaranteed_range'])} m, "
-            f"{_g(rhos[0] / worst['guaranteed_range'], 3)} times below the shortest sensor "
-            "range: a UAV that reacts from its sensor range on can always keep clear of a "
-            "single other UAV, even an adversarial one. The collisions of sections 7-8 come "
-            "from the rules, not from the physics."))
+            f"{', '.join(_g(x) for x in rhos)} m). Beside them, the guaranteed ranges: "
+            + "; ".join(parts) + ". A UAV that reacts from a sensor range beyond a mode's "
+            "guaranteed range can always keep clear of one other UAV that behaves as that "
+            "mode assumes: the physics has room; the collisions of sections 7-8 come from the "
+            "rules."))
     out.append(Para(
         "The safety filter (`safety = \"hj\"`): each UAV takes its rules' turn, and every "
         "UAV it senses within rho gives the affine constraint dh/dt >= -gamma h on its own "
