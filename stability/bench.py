@@ -19,7 +19,7 @@ overlap in part), the same for every N, so the neighbour search, not an all-to-a
 is measured. The batch case checks all 19 others of a run, about 3.7 of them within rho.
 
 :func:`flops_per_agent_step` writes down the floating-point operations of one agent-step of
-the faithful mode (the README compares it with the machine's peak).
+the faithful mode (docs/performance.md compares it with the machine's peak).
 """
 
 from __future__ import annotations
