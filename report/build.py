@@ -2,7 +2,8 @@
 ``report/figures/``, from the derivations, the validation experiments and the reproduction.
 
 Every equation is ``sympy.latex`` of a derived object and every number comes from a result
-row (cached with provenance in ``report/results``); nothing in the report is typed by hand.
+row (cached with provenance in the results store, ``validation/results``); nothing in the
+report is typed by hand.
 The build is deterministic: fixed seeds, a fixed SVG hash salt, no timestamps.
 """
 
@@ -34,7 +35,6 @@ from swarmstab.derivations.relative import (
     planar_restriction,
 )
 from swarmstab.derivations.symbols import STATE, to_latex
-from swarmstab.report import cache
 from swarmstab.report.render import (
     Block,
     Code,
@@ -48,14 +48,14 @@ from swarmstab.report.render import (
     to_markdown,
 )
 from swarmstab.report.safety_section import safety_section
-from swarmstab.stability.outputs import write_atomic
+from swarmstab.support.outputs import write_atomic
+from swarmstab.validation import registry, store
 from swarmstab.validation.evidence import audit_erratum, settle_erratum
 
 TITLE = "swarmstab: derivation report"
 REPORT_DIR = Path(__file__).resolve().parent
-EXPERIMENTS = ("eigen", "radius", "census", "nuav", "table1", "table2", "fig14",
-               "sensor-range", "encounters", "readings", "orbits", "neutral", "basins",
-               "safety")
+#: The experiments whose rows the report reads (the registry's ``in_report`` entries).
+EXPERIMENTS = tuple(e.name for e in registry.experiments() if e.in_report)
 
 
 def _g(x: float | None, digits: int = 4) -> str:
@@ -262,7 +262,8 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
 def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
     from swarmstab.stability.linear import eigen_locus
-    from swarmstab.stability.plotting import plot_census, plot_convergence, plot_loci
+    from swarmstab.stability.plotting import plot_loci
+    from swarmstab.validation.plots import plot_census, plot_convergence
 
     fig_dir.mkdir(parents=True, exist_ok=True)
     made = []
@@ -297,7 +298,8 @@ def _claim_measured(c: dict) -> str:
 
 
 def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
-    from swarmstab.stability.plotting import plot_lines, plot_table1_grid
+    from swarmstab.stability.plotting import plot_lines
+    from swarmstab.validation.plots import plot_table1_grid
     from swarmstab.validation.reproduce import claims_summary
 
     t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
@@ -322,9 +324,9 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
         Para("Each cell is a Monte Carlo batch of seeded runs of the paper's 3D setting; the "
              "parameters the paper does not state are those of the presets "
              "(`swarmstab.stability.scenario`). Sizes of this build: Table 1 "
-             f"{cache.describe_sizes('table1', t1)}, Table 2 {cache.describe_sizes('table2', t2)}"
-             f", Figure 14 {cache.describe_sizes('fig14', f14)}, sensor range "
-             f"{cache.describe_sizes('sensor-range', sr)}."),
+             f"{store.describe_sizes('table1', t1)}, Table 2 {store.describe_sizes('table2', t2)}"
+             f", Figure 14 {store.describe_sizes('fig14', f14)}, sensor range "
+             f"{store.describe_sizes('sensor-range', sr)}."),
         Heading(3, "7.1 Table 1: group-wise collision avoidance against Z_D"),
         Para(f"Our class (the majority of the runs; a tie goes to the worse class) agrees with "
              f"the paper's in {agree1} of {len(t1)} cells. C: a collision between groups; CA: "
@@ -430,10 +432,14 @@ def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
 def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
     """Section 10: the periodic orbits, their multipliers, the basins, the load-limited
     family, and the verdict on the paper's claim."""
-    from swarmstab.stability.plotting import plot_basin
-    from swarmstab.validation import basins
-
     found = [r for r in res["orbits"] if r.get("orbit")]
+    orbits = _orbit_blocks(res["orbits"], found)
+    return [*orbits, *_basin_blocks(res["basins"], fig_dir, len(orbits)),
+            *_neutral_blocks(res["neutral"]), *_attractor_verdict(res["orbits"], found)]
+
+
+def _orbit_blocks(orbits: list[dict], found: list[dict]) -> list[Block]:
+    """Tables 10.1-10.2 (the orbits and their multipliers) and the census ends not refined."""
     orbit_rows = []
     for r in found:
         o = r["orbit"]
@@ -476,7 +482,7 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
                "vertical multipliers (3D; one is the vertical translation)"), mult_rows,
               caption="Table 10.2. Floquet multipliers."),
     ]
-    settled = [r for r in res["orbits"] if not r.get("orbit")]
+    settled = [r for r in orbits if not r.get("orbit")]
     if settled:
         def why(r: dict) -> str:
             if r.get("shooting"):
@@ -491,7 +497,16 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
         out.append(Para("Census ends not refined into a periodic orbit: " + "; ".join(
             f"n = {r['n']} ({r['dims']}D, seed {r['seed']}, {r['outcome']}): {why(r)}"
             for r in settled) + "."))
-    blocks = res["basins"]
+    return out
+
+
+def _basin_blocks(blocks: list[dict], fig_dir: Path, before: int) -> list[Block]:
+    """The basin figures and Table 10.3 (area fractions); a figure's number is the count of
+    the section's blocks before it (``before`` of them from :func:`_orbit_blocks`)."""
+    from swarmstab.stability.plotting import plot_basin
+    from swarmstab.validation import basins
+
+    out: list[Block] = []
     summary = basins.summarise(blocks)
     for s in dict.fromkeys(b["slice"] for b in blocks):
         img = basins.image(blocks, s)
@@ -505,16 +520,20 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
             plot_basin, image=img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
             outcomes=basins.OUTCOMES, xlabel=labels[0], ylabel=labels[1],
             title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts"))
-        out.append(Figure(f"figures/{path.name}", f"Figure 10.{len(out)}. Basin of each outcome "
-                          f"on the '{s}' slice (`swarmstab.validation.basins`)."))
+        out.append(Figure(f"figures/{path.name}", f"Figure 10.{before + len(out)}. Basin of each "
+                          f"outcome on the '{s}' slice (`swarmstab.validation.basins`)."))
     out.append(Table(("slice", "outcome", "area fraction [95% CI]", "starts"),
                      tuple((r["slice"], r["outcome"], f"{_g(r['fraction'], 3)} "
                             f"[{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]", str(r["count"]))
                            for r in summary if r["count"] or r["outcome"] in ("circle",
                                                                              "periodic orbit")),
                      caption="Table 10.3. Area fractions of the outcomes on each slice."))
-    neutral = res["neutral"]
-    out += [
+    return out
+
+
+def _neutral_blocks(neutral: list[dict]) -> list[Block]:
+    """Table 10.4: the load-limited circle's neutral family."""
+    return [
         Para("Below k pi/2 the load-factor limit makes the circle marginal (a zero and an "
              "undamped pair, section 4). Perturbing the separation of two UAVs on the "
              "load-limited circle: the oscillation keeps the amplitude it starts with."),
@@ -527,9 +546,14 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
               f"{_g(neutral[0]['eta_max'])} m/s^2, {_g(neutral[0]['horizon'])} s): a neutral "
               "family."),
     ]
+
+
+def _attractor_verdict(orbits: list[dict], found: list[dict]) -> list[Block]:
+    """The verdict on the paper's claim that all UAVs settle on one circle."""
+    out: list[Block] = []
     stable = [r for r in found if r["stable"]]
     close = [r for r in found if r["orbit"]["within_collision_radius"]]
-    three_d = [r for r in res["orbits"] if r["dims"] == 3 and "altitude_spread" in r]
+    three_d = [r for r in orbits if r["dims"] == 3 and "altitude_spread" in r]
     altitude = (f" The altitude part holds in the 3D cases: their altitudes end within "
                 f"{_g(max(r['altitude_spread'] for r in three_d), 2)} m of each other." if
                 three_d else "")
@@ -569,7 +593,7 @@ def _tally(verdicts: list[dict], prefix: str) -> str:
 
 def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
     """Section 9: the readings audit (:mod:`swarmstab.validation.readings`)."""
-    from swarmstab.stability.plotting import plot_factor_effects
+    from swarmstab.validation.plots import plot_factor_effects
 
     d, nominal, best = doc["design"], doc["nominal"], doc["best"]
     n_table1 = sum(1 for v in doc["verdicts"] if v["item"].startswith("table1"))
@@ -687,7 +711,7 @@ QUICK_MARK = " (quick build)."
 
 def default_out_dir() -> Path:
     """``report/`` of the source checkout; ``./swarmstab-report`` for an installed package."""
-    return REPORT_DIR if cache.in_checkout() else Path.cwd() / "swarmstab-report"
+    return REPORT_DIR if store.in_checkout() else Path.cwd() / "swarmstab-report"
 
 
 def build_kind(directory: Path) -> str | None:
@@ -707,10 +731,10 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
     """Write every file of the report into the (new, empty) ``out_dir``."""
     fig_dir = out_dir / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
-    results = {name: cache.load_or_compute(name, quick, jobs, scheduler)[0]
+    results = {name: store.load_or_compute(name, quick, jobs, scheduler)[0]
                for name in EXPERIMENTS}
-    version = cache.code_version()
-    sizes = "; ".join(f"{name} {cache.describe_sizes(name, rows)}"
+    version = store.code_version()
+    sizes = "; ".join(f"{name} {store.describe_sizes(name, rows)}"
                       for name, rows in results.items())
     blocks: list[Block] = [
         Heading(1, TITLE),

@@ -12,7 +12,7 @@ import numpy as np
 from swarmstab.derivations.encounter import derive_encounter
 from swarmstab.derivations.symbols import to_latex
 from swarmstab.report.render import Block, Code, Figure, Heading, Math, Para, Table
-from swarmstab.stability.outputs import write_atomic
+from swarmstab.support.outputs import write_atomic
 
 KINDS = (("table1", "Table 1 cells"), ("table2", "Table 2 cells"), ("preset", "presets"),
          ("stress", "stress scenarios"))

@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+from typing import overload
+
 import numpy as np
 
 TWO_PI = 2.0 * np.pi
 
 
-def wrap(angle: np.ndarray) -> np.ndarray:
-    """Wrap angles to (-pi, pi]: ``pi - ((pi - a) mod 2 pi)``, exact at both ends."""
+@overload
+def wrap(angle: float) -> float: ...
+@overload
+def wrap(angle: np.ndarray) -> np.ndarray: ...
+def wrap(angle: np.ndarray | float) -> np.ndarray | float:
+    """Wrap angles to (-pi, pi]: ``pi - ((pi - a) mod 2 pi)``, exact at both ends (arrays, or a
+    float as a NumPy float)."""
     return np.pi - np.remainder(np.pi - angle, TWO_PI)
 
 

@@ -49,32 +49,20 @@ CELL_LIST_REUSE = 5
 
 def parameters(sc: Scenario, runs: int, n_uavs: int, dense: bool) -> tuple[np.ndarray,
                                                                          np.ndarray]:
-    """``prm`` and ``iprm`` of the kernel (:data:`swarmstab.stability.kernel.PRM`, ``IPRM``)."""
+    """``prm`` and ``iprm`` of the kernel (:data:`swarmstab.stability.kernel.PRM`, ``IPRM``).
+
+    A slot named after a scenario field holds that field (a choice field as its code,
+    :func:`swarmstab.stability.kernel.code`); the others are derived here."""
     reuse = CELL_LIST_REUSE if sc.sigma == 0 else 1
-    values = {
-        "V": sc.V, "k": sc.k, "rho": sc.rho, "rho_col": sc.collision_range,
-        "rho_exp": sc.expansion_range, "d_min": sc.d_min, "d1": sc.d1, "d2": sc.d2,
-        "boundary_h": sc.boundary_h, "boundary_v": sc.boundary_v,
-        "theta_max": math.radians(sc.theta_max_deg), "w_c_boost": sc.w_c_boost,
-        "eta_H_max": sc.eta_H_max, "eta_V_max": sc.eta_V_max, "dt": sc.dt,
-        "collision_radius": sc.collision_radius,
-        "skin": 2.0 * sc.V * sc.dt * reuse + 1e-9,
+    derived = {
+        "rho_col": sc.collision_range, "rho_exp": sc.expansion_range,
+        "theta_max": math.radians(sc.theta_max_deg), "skin": 2.0 * sc.V * sc.dt * reuse + 1e-9,
     }
-    ints = {
-        "avoidance": kernel.AVOIDANCE_CODES[sc.avoidance], "scheme": kernel.SCHEME_CODES[sc.scheme],
-        "reference": 1 if sc.avoid_reference == "original" else 0,
-        "cohesion_all": 1 if sc.cohesion_zone == "all" else 0,
-        "vertical": 1 if sc.dims == 3 else 0, "sampled": 1 if sc.integrator == "sampled" else 0,
-        "N": n_uavs, "dense": 1 if dense else 0, "B": runs, "reuse": reuse,
-        "arctan": 1 if sc.azimuth == "arctan" else 0,
-        "arithmetic": 1 if sc.angle_mean == "arithmetic" else 0,
-        "eq22_printed": 1 if sc.eq22 == "printed" else 0,
-        "dispersion": kernel.DISPERSION_CODES[sc.dispersion],
-        "turn_last": 1 if sc.turn_table == "printed-last" else 0,
-        "safety": 1 if sc.safety == "hj" else 0,
-    }
-    return (np.array([float(values[n]) for n in kernel.PRM]),
-            np.array([int(ints[n]) for n in kernel.IPRM], dtype=np.int64))
+    counts = {"vertical": 1 if sc.dims == 3 else 0, "N": n_uavs, "dense": 1 if dense else 0,
+              "B": runs, "reuse": reuse}
+    floats = [float(derived[n] if n in derived else getattr(sc, n)) for n in kernel.PRM]
+    ints = [counts[n] if n in counts else kernel.code(n, getattr(sc, n)) for n in kernel.IPRM]
+    return np.array(floats), np.array(ints, dtype=np.int64)
 
 
 class CompiledBackend:
@@ -101,7 +89,8 @@ class CompiledBackend:
         self.turn = np.ascontiguousarray(turn_rows(scenario.turn_table), dtype=np.float64)
         self.cap = max(8, 4 * lay.n)
         self.cand_size = 1 if self.dense else CANDIDATES_PER_UAV * self.M
-        self.fn = kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial
+        self.fn = kernel.advance_cells if not self.dense else (
+            kernel.advance_parallel if self.M >= PARALLEL_MIN_UAVS else kernel.advance_serial)
         self.orig = np.arange(self.M, dtype=np.int64)  # batch index of the UAV at each position
         if scenario.safety == "hj":
             from swarmstab.stability.safety import filter_table
@@ -140,7 +129,8 @@ class CompiledBackend:
                 self.used, self.turn, self.tracker.min_separation,
                 self.tracker.min_between, contacts, n_contacts, self.cand_size,
                 self.stable, self.sprm, overrides)
-        variant = "parallel" if self.fn is kernel.advance_parallel else "serial"
+        variant = {kernel.advance_serial: "serial", kernel.advance_parallel: "parallel",
+                   kernel.advance_cells: "cells"}[self.fn]
         if variant not in FIRST_CALL_SECONDS:
             start = time.perf_counter()
             out = int(self.fn(*args))

@@ -12,16 +12,12 @@ import math
 
 import numpy as np
 
+from swarmstab.stability.angles import wrap
 from swarmstab.stability.avoidance import turn_rows
 from swarmstab.stability.rules import COINCIDENT, hashed_scores
 from swarmstab.stability.swarm import StepContext, SwarmModel
 
 TWO_PI = 2 * math.pi
-
-
-def _wrap(a: float) -> float:
-    a = (a + math.pi) % TWO_PI - math.pi
-    return math.pi if a == -math.pi else a
 
 
 def _azimuth(dx: float, dy: float, reading: str) -> float:
@@ -106,7 +102,7 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
         f1 = _f1(pref, (px + ref[0], py + ref[1]), (px + a_off[0], py + a_off[1]),
                  sc.turn_table)
         f2 = 1.0 if ref[2] >= a_off[2] else -1.0
-        psi_av = _wrap(pref + f1 * math.pi / 2)
+        psi_av = wrap(pref + f1 * math.pi / 2)
         th_av = min(max(tref + f2 * math.pi / 2, -tmax), tmax) if m.vertical else 0.0
         boost = False
         if sc.avoidance == "gca" and sc.scheme == "cohesion-enhancement" and alien and nb:
@@ -163,10 +159,10 @@ def baseline_commands(m: SwarmModel, X: np.ndarray, ctx: StepContext, run: int,
                 targets.append((W[3], *_angles(c_off[0], -c_off[1], -c_off[2], az)))
             else:
                 targets.append((W[3], *_angles(-c_off[0], -c_off[1], -c_off[2], az)))
-        dpsi = W[5] * w_av * _wrap(psi_av - psi)
+        dpsi = W[5] * w_av * wrap(psi_av - psi)
         dth = W[5] * w_av * (th_av - theta)
         for w, p_r, t_r in targets:
-            dpsi += w * _wrap(p_r - psi)
+            dpsi += w * wrap(p_r - psi)
             dth += w * (min(max(t_r, -tmax), tmax) - theta)
         if not m.vertical:
             dth = 0.0
@@ -206,7 +202,7 @@ def baseline_step(m: SwarmModel, X: np.ndarray, ctx: StepContext,
     for b in runs:
         for i in range(m.N):
             g = b * m.N + i
-            Y[g, 3] = _wrap(Y[g, 3])
+            Y[g, 3] = wrap(Y[g, 3])
             Y[g, 4] = min(max(Y[g, 4], -math.radians(m.sc.theta_max_deg)),
                           math.radians(m.sc.theta_max_deg))
     return Y

@@ -271,30 +271,43 @@ def run_bench(quick: bool = False, only: str | None = None,
     return rows
 
 
-#: Closed-form commands timed by :func:`startup_rows` (their targets with a warm store:
-#: eigen < 1.5 s, errata and locus < 3 s).
-STARTUP_COMMANDS = (("eigen", "--speed", "20", "--gain", "1"), ("errata",),
-                    ("locus", "V", "--values", "5:60:12"), ("derive",))
-#: A short compiled simulation (its target with a warm numba cache: < 2 s).
-SIMULATE_COMMAND = ("simulate", "gca-3d", "--set", "horizon=2", "--quiet", "--backend")
+#: What :func:`startup_rows` times in a fresh interpreter: the closed-form results behind
+#: ``swarmstab eigen``, ``errata``, ``locus`` and ``derive``, called as functions (their targets
+#: with a warm store: eigen < 1.5 s, errata and locus < 3 s).
+STARTUP_CALLS = (
+    ("eigen", "from swarmstab.stability.eigen import EigenParams, evaluate_eigen\n"
+              "evaluate_eigen(EigenParams(V=20.0, k=1.0))"),
+    ("errata", "from swarmstab.derivations.errata import derive_errata\nderive_errata()"),
+    ("locus", "import numpy as np\nfrom swarmstab.stability.linear import eigen_locus\n"
+              "eigen_locus('V', np.linspace(5.0, 60.0, 12), V=20.0, k=1.0)"),
+    ("derive", "from swarmstab.derivations.summary import derived_objects\nderived_objects()"),
+)
+#: A short compiled simulation (its target with a warm numba cache: < 2 s): the 8 UAVs of the
+#: ``gca-3d`` preset over 2 s, on the backend named by the format field.
+SIMULATE_CALL = ("import dataclasses\n"
+                 "from swarmstab.stability.scenario import PRESETS\n"
+                 "from swarmstab.stability.simulate import simulate\n"
+                 "simulate(dataclasses.replace(PRESETS['gca-3d'], horizon=2.0), seeds=[0], "
+                 "backend={backend!r})")
 
 
-def _wall(argv: tuple[str, ...], env: dict[str, str]) -> float:
+def _wall(code: str, env: dict[str, str]) -> float:
+    """Seconds of a fresh interpreter running ``code`` (the imports included)."""
     start = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", *argv], env=env,
-                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                          check=False)
+    proc = subprocess.run([sys.executable, "-c", code], env=env, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.PIPE, text=True, check=False)
     elapsed = time.perf_counter() - start
     if proc.returncode != 0:
-        raise CheckFailedError(f"bench: swarmstab {' '.join(argv)} failed: "
+        raise CheckFailedError(f"bench: {code.splitlines()[-1]} failed: "
                                f"{proc.stderr.strip()[-200:]}")
     return elapsed
 
 
-def startup_rows(quick: bool = False, commands: tuple[tuple[str, ...], ...] = STARTUP_COMMANDS,
+def startup_rows(quick: bool = False,
+                 calls: tuple[tuple[str, str], ...] = STARTUP_CALLS,
                  simulate: bool = True) -> list[BenchRow]:
-    """Wall time of each closed-form command in a fresh process with a warm derivation store,
-    against the same command deriving everything afresh (``SWARMSTAB_NO_CACHE=1``); and of a
+    """Wall time of each closed-form result in a fresh process with a warm derivation store,
+    against the same call deriving everything afresh (``SWARMSTAB_NO_CACHE=1``); and of a
     short compiled simulation with a cold and a warm numba cache, against the NumPy backend."""
     rows = []
     repeats = 1 if quick else REPEATS
@@ -302,24 +315,38 @@ def startup_rows(quick: bool = False, commands: tuple[tuple[str, ...], ...] = ST
         env = {**os.environ, "SWARMSTAB_CACHE_DIR": store}
         env.pop("SWARMSTAB_NO_CACHE", None)
         cold = {**env, "SWARMSTAB_NO_CACHE": "1"}
-        for argv in commands:
-            _wall(argv, env)  # fills the store
-            warm = min(_wall(argv, env) for _ in range(REPEATS))
-            base = min(_wall(argv, cold) for _ in range(repeats))
-            rows.append(BenchRow(f"startup: {argv[0]}", "store", 0, 1, 1, warm, base,
-                                 base / warm, "s", "the same command deriving afresh"))
+        for name, code in calls:
+            _wall(code, env)  # fills the store
+            warm = min(_wall(code, env) for _ in range(REPEATS))
+            base = min(_wall(code, cold) for _ in range(repeats))
+            rows.append(BenchRow(f"startup: {name}", "store", 0, 1, 1, warm, base,
+                                 base / warm, "s", "the same call deriving afresh"))
         if simulate and numba_available():
-            numpy_s = min(_wall((*SIMULATE_COMMAND, "numpy"), env) for _ in range(repeats))
+            numpy_s = min(_wall(SIMULATE_CALL.format(backend="numpy"), env)
+                          for _ in range(repeats))
             jit_env = {**env, "NUMBA_CACHE_DIR": jit}
-            first = _wall((*SIMULATE_COMMAND, "compiled"), jit_env)
-            warm = min(_wall((*SIMULATE_COMMAND, "compiled"), jit_env) for _ in range(REPEATS))
-            rows.append(BenchRow("startup: simulate, cold numba cache", "compiled", 12, 1, 20,
+            compiled = SIMULATE_CALL.format(backend="compiled")
+            first = _wall(compiled, jit_env)
+            warm = min(_wall(compiled, jit_env) for _ in range(REPEATS))
+            rows.append(BenchRow("startup: simulate, cold numba cache", "compiled", 8, 1, 20,
                                  first, numpy_s, numpy_s / first, "s",
-                                 "the same command on the NumPy backend (includes the JIT "
+                                 "the same simulation on the NumPy backend (includes the JIT "
                                  "compilation of the serial kernel)"))
-            rows.append(BenchRow("startup: simulate, warm numba cache", "compiled", 12, 1, 20,
+            rows.append(BenchRow("startup: simulate, warm numba cache", "compiled", 8, 1, 20,
                                  warm, numpy_s, numpy_s / warm, "s",
-                                 "the same command on the NumPy backend"))
+                                 "the same simulation on the NumPy backend"))
+            threaded = ("import dataclasses\n"
+                        "from swarmstab.stability.simulate import simulate\n"
+                        "from swarmstab.stability.bench import batch_scenario\n"
+                        "simulate(dataclasses.replace(batch_scenario(False), horizon=0.5), "
+                        "seeds=range(50), backend='compiled')")
+            cold_threaded = _wall(threaded, jit_env)  # the serial kernel is cached by now
+            warm_threaded = min(_wall(threaded, jit_env) for _ in range(repeats))
+            rows.append(BenchRow("startup: threaded batch, cold numba cache", "compiled", 20,
+                                 50, 5, cold_threaded, warm_threaded,
+                                 warm_threaded / cold_threaded, "s",
+                                 "the same batch with a warm cache (the difference is the JIT "
+                                 "compilation of the threaded kernel)"))
     return rows
 
 

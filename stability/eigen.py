@@ -19,7 +19,7 @@ from swarmstab.derivations.equilibrium import (
 from swarmstab.derivations.errors import CheckFailedError
 from swarmstab.derivations.symbols import V, k, w_c
 from swarmstab.stability import compiled
-from swarmstab.stability.checks import check_number
+from swarmstab.support.checks import check_number
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,10 +1,12 @@
 """The compiled (numba) kernel of the simulator: the NumPy reference's arithmetic, to rounding.
 
-One call of :func:`advance_parallel` (or :func:`advance_serial`, the same code without threads)
-integrates a batch over the steps between two recorded frames, with the time loop inside:
-per step it tracks the minima and contacts at the step start, builds the neighbour candidates
-(every UAV of the run up to ``dense_limit`` UAVs, else a uniform-grid cell list), and takes one
-RK4 step with the rules evaluated at every stage (or held over the step in ``sampled`` mode).
+One call of a kernel integrates a batch over the steps between two recorded frames, with the
+time loop inside: per step it tracks the minima and contacts at the step start, builds the
+neighbour candidates, and takes one RK4 step with the rules evaluated at every stage (or held
+over the step in ``sampled`` mode). :func:`advance_serial` and :func:`advance_parallel` (the
+same code, with threads over the runs) take every UAV of a run as a candidate (dense search, up
+to ``dense_limit`` UAVs); :func:`advance_cells` builds a uniform-grid cell list and runs every
+stage over chunks of UAVs in threads.
 
 Arrays are component-first (SoA): the state is ``S[5, M]`` with rows x, y, z, psi, theta over
 the ``M = B * N`` UAVs of the batch; what the neighbour loop reads of a candidate is one
@@ -17,11 +19,30 @@ lists, so that both backends add the same numbers in the same order; the rule ar
 :meth:`swarmstab.stability.swarm.SwarmModel.commands` operation by operation, and the
 kinematics are the generated :func:`swarmstab.stability.kernel_kinematics.agent_rates`. The
 arc tangents, the sines and cosines of the stage states and the planar norms are the kernel's
-own inlined ones (:mod:`swarmstab.stability.kernel_math`, within 1 ulp of libm's): the
+own (:mod:`swarmstab.stability.kernel_math`, within 1 ulp of libm's): the
 backends agree to rounding, not bit for bit.
 
 Scalar parameters travel in two arrays, ``prm`` (floats, :data:`PRM`) and ``iprm`` (integers,
-:data:`IPRM`), so that one compiled signature serves every scenario.
+:data:`IPRM`), so that one compiled signature serves every scenario; the kernel reads them by
+named slots (``P_RHO``, ``I_AVOIDANCE``, ...), compares choices with the codes of the
+scenario's own option tuples (:func:`code`), and the weights by their names in
+:data:`~swarmstab.stability.rules.WEIGHT_ORDER`.
+
+Compile time. numba's ``inline="always"`` inlines at numba's own IR level and types the callee
+again at every call site. With it everywhere, the serial kernel compiled in 91-104 s on this
+machine and the threaded one in about 107 s more: the rule evaluation was typed twice (the
+dense flag passed as a literal made two signatures of the stage) and each time inlined into
+the stage's loop, 45 s apiece. Now the rule evaluation is one compiled function over a range of
+UAVs (:func:`rule_commands`: no call per UAV, which cost 15 % on small swarms), the stage and
+step helpers are ordinary compiled functions called once per range, and the small scalar
+helpers are left to LLVM, which inlines them. ``inline="always"`` stays where numba's IR
+inlining is needed: the SIMD lane loops of :mod:`~swarmstab.stability.kernel_math` (with their
+arc tangent and sine kernels, which must sit in the loop to be vectorised), the stack buffer
+:func:`~swarmstab.stability.kernel_math.lane_buffer` (its memory is the caller's frame) and the
+cell list's build :func:`_build_grid` (its ``prange`` must sit in the threaded caller). The
+first compiled simulation of a fresh install compiles in about 18-30 s, the threaded kernels
+in 7 s (dense) and 20 s (cell list) more (``swarmstab bench --only startup``;
+``docs/performance.md``).
 """
 
 from __future__ import annotations
@@ -45,19 +66,53 @@ from swarmstab.stability.kernel_math import (
 from swarmstab.stability.kernel_math import rem2pi as _rem2pi
 from swarmstab.stability.kernel_math import wrap as _wrap
 from swarmstab.stability.kernel_safety import safety_turn
+from swarmstab.stability.rules import COINCIDENT, WEIGHT_INDEX
+from swarmstab.stability.scenario import Scenario
+from swarmstab.stability.streams import GOLDEN, MIX1, MIX2
 
-#: Names of the float parameters, in the order of ``prm``.
+#: Names of the float parameters, in the order of ``prm`` (a scenario field's name where the
+#: value is the field's).
 PRM = ("V", "k", "rho", "rho_col", "rho_exp", "d_min", "d1", "d2", "boundary_h", "boundary_v",
        "theta_max", "w_c_boost", "eta_H_max", "eta_V_max", "dt", "collision_radius", "skin")
-#: Names of the integer parameters, in the order of ``iprm``.
-IPRM = ("avoidance", "scheme", "reference", "cohesion_all", "vertical", "sampled", "N",
-        "dense", "B", "reuse", "arctan", "arithmetic", "eq22_printed", "dispersion",
-        "turn_last", "safety")
-DISPERSION_CODES = {"centroid": 0, "nearest": 1, "inverse-square": 2}
-AVOIDANCE_CODES = {"none": 0, "gca": 1, "ica": 2}
-SCHEME_CODES = {"basic": 0, "cohesion-enhancement": 1, "conflict-free": 2}
+#: Names of the integer parameters, in the order of ``iprm``. A name that is a choice field of
+#: :class:`~swarmstab.stability.scenario.Scenario` holds the option's index in the field's
+#: tuple of options (``Scenario.CHOICES``; :func:`code`); the others are counts and flags.
+IPRM = ("avoidance", "scheme", "avoid_reference", "cohesion_zone", "vertical", "integrator",
+        "N", "dense", "B", "reuse", "azimuth", "angle_mean", "eq22", "dispersion",
+        "turn_table", "safety")
+# The slots by name (tests/stability/test_kernel_layout.py holds each to its tuple's order).
+(P_V, P_K, P_RHO, P_RHO_COL, P_RHO_EXP, P_D_MIN, P_D1, P_D2, P_BOUNDARY_H, P_BOUNDARY_V,
+ P_THETA_MAX, P_W_C_BOOST, P_ETA_H_MAX, P_ETA_V_MAX, P_DT, P_COLLISION_RADIUS,
+ P_SKIN) = range(len(PRM))
+(I_AVOIDANCE, I_SCHEME, I_AVOID_REFERENCE, I_COHESION_ZONE, I_VERTICAL, I_INTEGRATOR, I_N,
+ I_DENSE, I_B, I_REUSE, I_AZIMUTH, I_ANGLE_MEAN, I_EQ22, I_DISPERSION, I_TURN_TABLE,
+ I_SAFETY) = range(len(IPRM))
+# The weights of a weight set in :data:`~swarmstab.stability.rules.WEIGHT_ORDER`, and the rules
+# in use in the order of :data:`~swarmstab.stability.rules.RULES` (the first five weights).
+(W_C, W_F, W_H, W_D, W_A, W_AV) = (WEIGHT_INDEX[w] for w in
+                                   ("w_c", "w_f", "w_h", "w_d", "w_a", "w_av"))
 
-COINCIDENT = 1e-9
+
+def code(field: str, option: str) -> int:
+    """The kernel's code of ``option`` of the choice field ``field``: its index in
+    ``Scenario.CHOICES[field]``."""
+    return Scenario.CHOICES[field].index(option)
+
+
+NO_AVOIDANCE, GCA, ICA = (code("avoidance", o) for o in ("none", "gca", "ica"))
+COHESION_ENHANCEMENT = code("scheme", "cohesion-enhancement")
+CONFLICT_FREE = code("scheme", "conflict-free")
+REFERENCE_ORIGINAL = code("avoid_reference", "original")
+COHESION_ALL = code("cohesion_zone", "all")
+SAMPLED = code("integrator", "sampled")
+ARCTAN = code("azimuth", "arctan")
+ARITHMETIC = code("angle_mean", "arithmetic")
+EQ22_PRINTED = code("eq22", "printed")
+CENTROID, NEAREST, INVERSE_SQUARE = (code("dispersion", o)
+                                     for o in ("centroid", "nearest", "inverse-square"))
+TURN_PRINTED_LAST = code("turn_table", "printed-last")
+SAFETY_HJ = code("safety", "hj")
+
 #: UAVs per parallel chunk of the cell-list path.
 CHUNK = 256
 #: The cell list's grid has at most this many cells a UAV, plus :data:`CELLS_EXTRA`
@@ -66,7 +121,7 @@ CELLS_PER_UAV = 8
 CELLS_EXTRA = 4096
 #: What the kernel returns when a position is not finite (the cell list cannot place it).
 NOT_FINITE = -1
-#: The arc tangents a rule evaluation asks for, one slot of ``lanes`` each (:func:`uav_command`):
+#: The arc tangents a rule evaluation asks for, one slot of ``lanes`` each (:func:`rule_commands`):
 #: azimuth and elevation of cohesion (12)-(13), of following (14)-(19) the azimuth and both
 #: neighbours' elevations, azimuth and elevation of homing (20)-(21) and of dispersion
 #: (22)-(23), the azimuth of alignment (24)-(25).
@@ -77,36 +132,33 @@ ANGLES = ("cohesion_az", "cohesion_el", "following_az", "following_el_nearest",
  _ALI_AZ) = range(len(ANGLES))
 #: The record of a UAV as its neighbours sense it, one row of ``nbr`` per UAV: the perceived
 #: position, cos psi, sin psi, theta, psi, the group. The neighbour loop of
-#: :func:`uav_command` reads one contiguous row (a cache line) per candidate.
+#: :func:`rule_commands` reads one contiguous row (a cache line) per candidate.
 RECORD = ("x_seen", "y_seen", "z_seen", "cos_psi", "sin_psi", "theta", "psi", "group")
 RECORD_SIZE = len(RECORD)
 PI = math.pi
 TWO_PI = 2.0 * math.pi
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
-_MIX2 = np.uint64(0x94D049BB133111EB)
 _S30 = np.uint64(30)
 _S27 = np.uint64(27)
 _S31 = np.uint64(31)
 _S11 = np.uint64(11)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _clip(x: float, lo: float, hi: float) -> float:
     return min(max(x, lo), hi)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _score(key: np.uint64, label: np.uint64) -> float:
     """:func:`swarmstab.stability.rules.hashed_scores` of one (key, label)."""
-    z = key ^ (label * _GOLDEN)
-    z = (z ^ (z >> _S30)) * _MIX1
-    z = (z ^ (z >> _S27)) * _MIX2
+    z = key ^ (label * GOLDEN)
+    z = (z ^ (z >> _S30)) * MIX1
+    z = (z ^ (z >> _S27)) * MIX2
     z = z ^ (z >> _S31)
     return float(z >> _S11)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _azimuth(dx: float, dy: float, arctan: bool) -> float:
     """:func:`swarmstab.stability.angles.azimuth`: atan2, or the printed arctan of the ratio."""
     if not arctan:
@@ -116,7 +168,7 @@ def _azimuth(dx: float, dy: float, arctan: bool) -> float:
     return 0.5 * PI if dy > 0 else (-0.5 * PI if dy < 0 else 0.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _azimuth_args(dx: float, dy: float, arctan: bool) -> tuple[float, float]:
     """:func:`_azimuth` of ``(dx, dy)`` as the arguments of an ``atan2``: ``(dy, dx)``, or for
     the printed arctan of the ratio ``(dy / dx, 1)`` (``(+-dy, 0)`` or ``(0, 0)`` where ``dx``
@@ -128,7 +180,7 @@ def _azimuth_args(dx: float, dy: float, arctan: bool) -> tuple[float, float]:
     return (dy if dy != 0.0 else 0.0), 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _toward_args(ox: float, oy: float, oz: float, active: bool, vertical: bool,
                  arctan: bool) -> tuple[bool, float, float, float, float]:
     """:func:`swarmstab.stability.rules.toward` as arc tangents to ask for: the activity and
@@ -144,7 +196,7 @@ def _toward_args(ox: float, oy: float, oz: float, active: bool, vertical: bool,
     return True, ya, xa, 0.0, 1.0
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
                     turn: np.ndarray, last: bool) -> float:
     """f_1 of (28): :func:`swarmstab.stability.avoidance.turn_direction` over the rows
@@ -166,7 +218,7 @@ def _turn_direction(heading: float, rx: float, ry: float, cx: float, cy: float,
     return f1
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _offset(nbr: np.ndarray, j: int, px: float, py: float,
             pz: float) -> tuple[float, float, float]:
     """The offset of the record ``nbr[j]`` from ``(px, py, pz)``, zeros for ``j < 0``."""
@@ -175,13 +227,13 @@ def _offset(nbr: np.ndarray, j: int, px: float, py: float,
     return nbr[j, 0] - px, nbr[j, 1] - py, nbr[j, 2] - pz
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _close_sums(i: int, nbr: np.ndarray, px: float, py: float, pz: float, gi: float,
                 rho: float, dmin: float, cand: np.ndarray, count: int, cand_lo: int,
                 dense: bool) -> tuple[float, float, float, float, float, float, float, float]:
     """Dispersion's sums over the UAVs of the group closer than ``dmin`` (22)-(23), (31): the
     offsets and their count, the inverse-square weighted offsets and the weights, over the
-    candidates of :func:`uav_command` in its order (the same numbers as its first pass would
+    candidates of :func:`rule_commands` in its order (the same numbers as its first pass would
     add). A second pass, taken only where the first pass's close sums are not the ones needed
     (ICA's second distance d2, or the inverse-square distance weighting): carrying those sums
     through the first pass besides costs every rule evaluation registers (1.03x without them
@@ -211,15 +263,16 @@ def _close_sums(i: int, nbr: np.ndarray, px: float, py: float, pz: float, gi: fl
     return qx, qy, qz, close_n, wx, wy, wz, w_n
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndarray,
-                key: np.uint64,
-                home: np.ndarray, psi_ref: np.ndarray, theta_ref: np.ndarray,
-                cand: np.ndarray, n_cand: int, cand_lo: int,
-                prm: tuple, iprm: tuple, w_nom: tuple, w_alien: tuple, used: tuple,
-                turn: np.ndarray, lanes: np.ndarray,
-                scores: np.ndarray) -> tuple[float, float, bool]:
-    """``(eta_H, eta_V, alien)`` of UAV ``i``: (10)-(11) with the five rules and (26)-(31).
+@njit(cache=True, error_model="numpy")
+def rule_commands(lo_i: int, hi_i: int, k_step: int, N: int, dense: bool, S: np.ndarray,
+                  nbr: np.ndarray, orig: np.ndarray, home: np.ndarray, keys: np.ndarray,
+                  psi_ref: np.ndarray, theta_ref: np.ndarray, cand_start: np.ndarray,
+                  cand_count: np.ndarray, cand: np.ndarray, prm_a: np.ndarray,
+                  iprm_a: np.ndarray, w_nom_a: np.ndarray, w_alien_a: np.ndarray,
+                  used_a: np.ndarray, turn: np.ndarray, scores: np.ndarray, eta: np.ndarray,
+                  alien_eval: np.ndarray) -> None:
+    """``eta[:, i] = (eta_H, eta_V)`` and ``alien_eval[i - lo_i]`` of UAVs ``lo_i .. hi_i - 1``:
+    (10)-(11) with the five rules and (26)-(31).
 
     The scalar parameters ``prm``, ``iprm`` (:data:`PRM`, :data:`IPRM`), the weight sets and
     the rules in use come as tuples (:func:`_scalars`).
@@ -238,231 +291,248 @@ def uav_command(i: int, S: np.ndarray, nbr: np.ndarray, base: int, orig: np.ndar
     in the order of (10)-(11). On the cell list, ``scores[cand_lo + c]`` is the random draw of
     candidate ``c`` at this step (:func:`_scores`); the dense search draws it here.
     """
-    rho, rho_col, rho_exp = prm[2], prm[3], prm[4]
-    theta_max = prm[10]
-    mode, scheme = iprm[0], iprm[1]
-    vertical = iprm[4] == 1
-    arctan, arithmetic, printed22 = iprm[10] == 1, iprm[11] == 1, iprm[12] == 1
-    disp = iprm[13]
-    px, py, pz, psi, theta = S[0, i], S[1, i], S[2, i], S[3, i], S[4, i]
-    gi = nbr[i, 7]
-    dense = n_cand < 0
-    count = -n_cand if dense else n_cand
-    # one pass over the candidates within rho: own-group and alien sums, the close sums at the
-    # first dispersion distance (d_min, or ICA's d1 (31)), nearest and random neighbour (their
-    # positions only: the offsets are read again after the loop, the same numbers), alignment
-    dmin_a = prm[6] if mode == 2 else prm[5]
-    ox = oy = oz = 0.0
-    own_n = 0.0
-    ax = ay = az = 0.0
-    al_n = 0.0
-    qax = qay = qaz = 0.0
-    close_a = 0.0
-    best_d = np.inf
-    best_s = np.inf
-    best_j = rand_j = -1
-    sin_s = cos_s = th_s = ps_s = 0.0
-    for c in range(count):
-        j = cand_lo + c if dense else cand[cand_lo + c]
-        if j == i:
-            continue
-        dx = nbr[j, 0] - px
-        dy = nbr[j, 1] - py
-        dz = nbr[j, 2] - pz
-        d = math.sqrt(dx * dx + dy * dy + dz * dz)
-        if d > rho:
-            continue
-        if nbr[j, 7] != gi:
-            ax += dx
-            ay += dy
-            az += dz
-            al_n += 1.0
-            continue
-        ox += dx
-        oy += dy
-        oz += dz
-        own_n += 1.0
-        if d < dmin_a:
-            qax += dx
-            qay += dy
-            qaz += dz
-            close_a += 1.0
-        if d < best_d:
-            best_d = d
-            best_j = j
-        sc = _score(key, np.uint64(orig[j] - base)) if dense else scores[cand_lo + c]
-        if sc < best_s:
-            best_s = sc
-            rand_j = j
-        sin_s += nbr[j, 4]
-        cos_s += nbr[j, 3]
-        th_s += nbr[j, 5]
-        ps_s += nbr[j, 6]
-    nx, ny, nz = _offset(nbr, best_j, px, py, pz)
-    rx_, ry_, rz_ = _offset(nbr, rand_j, px, py, pz)
-    if al_n > 0:
-        ax, ay, az = ax / al_n, ay / al_n, az / al_n
-    mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
-    # avoidance (26)-(31)
-    alien = al_n > 0
-    adist = math.sqrt(ax * ax + ay * ay + az * az)
-    w_av = 1.0 if (alien and adist <= rho_col) else 0.0
-    cx, cy, cz = px + ax, py + ay, pz + az
-    if scheme == 2:
-        f = own_n / (own_n + 1.0)
-        rx, ry, rz = px + mx * f, py + my * f, pz + mz * f
-    else:
-        rx, ry, rz = px, py, pz
-    if iprm[2] == 1:
-        pref, tref = psi_ref[i], theta_ref[i]
-    else:
-        pref, tref = psi, theta
-    boost = False
-    if mode == 1 and scheme == 1:
-        out = hypot(mx, my) > prm[8] or abs(mz) > prm[9]
-        boost = alien and own_n > 0 and out
-        if boost:
+    prm, iprm, w_nom, w_alien, used = _scalars(prm_a, iprm_a, w_nom_a, w_alien_a, used_a)
+    lanes = lane_buffer()
+    for i in range(lo_i, hi_i):
+        base = (i // N) * N
+        n_cand = -N if dense else cand_count[i]
+        cand_lo = base if dense else cand_start[i]
+        # the key only where the draws are made here (dense): on the cell list the draws
+        # are read from ``scores``, and the key's row, read in cell order, is a cache miss
+        # per UAV and stage at N = 1e5 (1.06x-1.1x there)
+        key = keys[k_step, orig[i]] if dense else np.uint64(0)
+        rho, rho_col, rho_exp = prm[P_RHO], prm[P_RHO_COL], prm[P_RHO_EXP]
+        theta_max = prm[P_THETA_MAX]
+        mode, scheme = iprm[I_AVOIDANCE], iprm[I_SCHEME]
+        vertical = iprm[I_VERTICAL] == 1
+        arctan = iprm[I_AZIMUTH] == ARCTAN
+        arithmetic = iprm[I_ANGLE_MEAN] == ARITHMETIC
+        printed22 = iprm[I_EQ22] == EQ22_PRINTED
+        disp = iprm[I_DISPERSION]
+        px, py, pz, psi, theta = S[0, i], S[1, i], S[2, i], S[3, i], S[4, i]
+        gi = nbr[i, 7]
+        dense = n_cand < 0
+        count = -n_cand if dense else n_cand
+        # one pass over the candidates within rho: own-group and alien sums, the close sums at the
+        # first dispersion distance (d_min, or ICA's d1 (31)), nearest and random neighbour (their
+        # positions only: the offsets are read again after the loop, the same numbers), alignment
+        dmin_a = prm[P_D1] if mode == ICA else prm[P_D_MIN]
+        ox = oy = oz = 0.0
+        own_n = 0.0
+        ax = ay = az = 0.0
+        al_n = 0.0
+        qax = qay = qaz = 0.0
+        close_a = 0.0
+        best_d = np.inf
+        best_s = np.inf
+        best_j = rand_j = -1
+        sin_s = cos_s = th_s = ps_s = 0.0
+        for c in range(count):
+            j = cand_lo + c if dense else cand[cand_lo + c]
+            if j == i:
+                continue
+            dx = nbr[j, 0] - px
+            dy = nbr[j, 1] - py
+            dz = nbr[j, 2] - pz
+            d = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if d > rho:
+                continue
+            if nbr[j, 7] != gi:
+                ax += dx
+                ay += dy
+                az += dz
+                al_n += 1.0
+                continue
+            ox += dx
+            oy += dy
+            oz += dz
+            own_n += 1.0
+            if d < dmin_a:
+                qax += dx
+                qay += dy
+                qaz += dz
+                close_a += 1.0
+            if d < best_d:
+                best_d = d
+                best_j = j
+            sc = _score(key, np.uint64(orig[j] - base)) if dense else scores[cand_lo + c]
+            if sc < best_s:
+                best_s = sc
+                rand_j = j
+            sin_s += nbr[j, 4]
+            cos_s += nbr[j, 3]
+            th_s += nbr[j, 5]
+            ps_s += nbr[j, 6]
+        nx, ny, nz = _offset(nbr, best_j, px, py, pz)
+        rx_, ry_, rz_ = _offset(nbr, rand_j, px, py, pz)
+        if al_n > 0:
+            ax, ay, az = ax / al_n, ay / al_n, az / al_n
+        mx, my, mz = (ox / own_n, oy / own_n, oz / own_n) if own_n > 0 else (0.0, 0.0, 0.0)
+        # avoidance (26)-(31)
+        alien = al_n > 0
+        adist = math.sqrt(ax * ax + ay * ay + az * az)
+        w_av = 1.0 if (alien and adist <= rho_col) else 0.0
+        cx, cy, cz = px + ax, py + ay, pz + az
+        if scheme == CONFLICT_FREE:
+            f = own_n / (own_n + 1.0)
+            rx, ry, rz = px + mx * f, py + my * f, pz + mz * f
+        else:
+            rx, ry, rz = px, py, pz
+        if iprm[I_AVOID_REFERENCE] == REFERENCE_ORIGINAL:
+            pref, tref = psi_ref[i], theta_ref[i]
+        else:
+            pref, tref = psi, theta
+        boost = False
+        if mode == GCA and scheme == COHESION_ENHANCEMENT:
+            out = hypot(mx, my) > prm[P_BOUNDARY_H] or abs(mz) > prm[P_BOUNDARY_V]
+            boost = alien and own_n > 0 and out
+            if boost:
+                w_av = 0.0
+        near = mode == ICA and alien and adist <= rho_exp  # ICA: d1 inside rho_exp, else d2
+        dmin_now = dmin_a if (near or mode != ICA) else prm[P_D2]
+        if disp != INVERSE_SQUARE and dmin_now == dmin_a:  # the first pass's close sums
+            qx, qy, qz, close_n = qax, qay, qaz, close_a
+            wx = wy = wz = w_n = 0.0
+        elif best_d < dmin_now:  # a second pass: the close sums at d2, the inverse-square sums
+            qx, qy, qz, close_n, wx, wy, wz, w_n = _close_sums(i, nbr, px, py, pz, gi, rho,
+                                                               dmin_now,
+                                                               cand, count, cand_lo, dense)
+        else:  # no UAV of the group closer than dmin_now
+            qx = qy = qz = close_n = wx = wy = wz = w_n = 0.0
+        if mode == NO_AVOIDANCE:
             w_av = 0.0
-    near = mode == 2 and alien and adist <= rho_exp  # ICA: d1 inside rho_exp, else d2
-    dmin_now = dmin_a if (near or mode != 2) else prm[7]
-    if disp != 2 and dmin_now == dmin_a:  # the first pass's close sums
-        qx, qy, qz, close_n = qax, qay, qaz, close_a
-        wx = wy = wz = w_n = 0.0
-    elif best_d < dmin_now:  # a second pass: the close sums at d2, the inverse-square sums
-        qx, qy, qz, close_n, wx, wy, wz, w_n = _close_sums(i, nbr, px, py, pz, gi, rho, dmin_now,
-                                                           cand, count, cand_lo, dense)
-    else:  # no UAV of the group closer than dmin_now
-        qx = qy = qz = close_n = wx = wy = wz = w_n = 0.0
-    if mode == 0:
-        w_av = 0.0
-        alien = False
-    # the weight set as scalars (selecting between two arrays would count references)
-    if alien:
-        W0, W1, W2, W3, W4, W5 = w_alien[0], w_alien[1], w_alien[2], w_alien[3], w_alien[4], \
-            w_alien[5]
-    else:
-        W0, W1, W2, W3, W4, W5 = w_nom[0], w_nom[1], w_nom[2], w_nom[3], w_nom[4], w_nom[5]
-    w_c = prm[11] if boost else W0
-    # the rules' arc tangents: asked in the slots of ``lanes`` (:data:`ANGLES`), answered at
-    # once in SIMD lanes, then summed in the order of (10)-(11)
-    for t in range(LANES):
-        lanes[0, t], lanes[1, t] = 0.0, 1.0
-    coh_on = False
-    if used[0]:  # cohesion (12)-(13)
-        if iprm[3] == 1:
-            cnt = own_n
-            tx, ty, tz = mx, my, mz
+            alien = False
+        # the weight set as scalars (selecting between two arrays would count references)
+        if alien:
+            W0, W1, W2, W3, W4, W5 = (w_alien[W_C], w_alien[W_F], w_alien[W_H], w_alien[W_D],
+                                      w_alien[W_A], w_alien[W_AV])
         else:
-            cnt = own_n - close_n
-            tx, ty, tz = ((ox - qx) / cnt, (oy - qy) / cnt, (oz - qz) / cnt) if cnt > 0 \
-                else (0.0, 0.0, 0.0)
-        coh_on, ya, xa, ye, xe = _toward_args(tx, ty, tz, cnt > 0, vertical, arctan)
-        lanes[0, _COH_AZ], lanes[1, _COH_AZ] = ya, xa
-        lanes[0, _COH_EL], lanes[1, _COH_EL] = ye, xe
-    fol_on = used[1] and best_d > COINCIDENT and best_d < np.inf  # following (14)-(19)
-    fol_mean = arctan or arithmetic  # the azimuth from the two azimuths, not from the sum
-    p_fol = 0.0
-    if fol_on:
-        same = best_j == rand_j
-        hn = hypot(nx, ny)
-        hr = hn if same else hypot(rx_, ry_)
-        if fol_mean:
-            pn = _azimuth(nx, ny, arctan)
-            pr = pn if same else _azimuth(rx_, ry_, arctan)
-            if arithmetic:
-                p_fol = 0.5 * (pn + pr)
+            W0, W1, W2, W3, W4, W5 = (w_nom[W_C], w_nom[W_F], w_nom[W_H], w_nom[W_D],
+                                      w_nom[W_A], w_nom[W_AV])
+        w_c = prm[P_W_C_BOOST] if boost else W0
+        # the rules' arc tangents: asked in the slots of ``lanes`` (:data:`ANGLES`), answered at
+        # once in SIMD lanes, then summed in the order of (10)-(11)
+        for t in range(LANES):
+            lanes[0, t], lanes[1, t] = 0.0, 1.0
+        coh_on = False
+        if used[W_C]:  # cohesion (12)-(13)
+            if iprm[I_COHESION_ZONE] == COHESION_ALL:
+                cnt = own_n
+                tx, ty, tz = mx, my, mz
             else:
-                ssum, csum = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
-                p_fol = pn if hypot(ssum, csum) < 1e-12 else atan2(ssum, csum)
+                cnt = own_n - close_n
+                tx, ty, tz = ((ox - qx) / cnt, (oy - qy) / cnt, (oz - qz) / cnt) if cnt > 0 \
+                    else (0.0, 0.0, 0.0)
+            coh_on, ya, xa, ye, xe = _toward_args(tx, ty, tz, cnt > 0, vertical, arctan)
+            lanes[0, _COH_AZ], lanes[1, _COH_AZ] = ya, xa
+            lanes[0, _COH_EL], lanes[1, _COH_EL] = ye, xe
+        fol_on = used[W_F] and best_d > COINCIDENT and best_d < np.inf  # following (14)-(19)
+        fol_mean = arctan or arithmetic  # the azimuth from the two azimuths, not from the sum
+        p_fol = 0.0
+        if fol_on:
+            same = best_j == rand_j
+            hn = hypot(nx, ny)
+            hr = hn if same else hypot(rx_, ry_)
+            if fol_mean:
+                pn = _azimuth(nx, ny, arctan)
+                pr = pn if same else _azimuth(rx_, ry_, arctan)
+                if arithmetic:
+                    p_fol = 0.5 * (pn + pr)
+                else:
+                    ssum, csum = math.sin(pn) + math.sin(pr), math.cos(pn) + math.cos(pr)
+                    p_fol = pn if hypot(ssum, csum) < 1e-12 else atan2(ssum, csum)
+            else:
+                sx = nx / hn if hn > 0 else 1.0
+                sy = ny / hn if hn > 0 else 0.0
+                sx += rx_ / hr if hr > 0 else 1.0
+                sy += ry_ / hr if hr > 0 else 0.0
+                if hypot(sy, sx) < 1e-12:
+                    lanes[0, _FOL_AZ], lanes[1, _FOL_AZ] = ny, nx
+                else:
+                    lanes[0, _FOL_AZ], lanes[1, _FOL_AZ] = sy, sx
+            if vertical:  # the elevation is the mean of both neighbours'
+                lanes[0, _FOL_EL_NEAREST], lanes[1, _FOL_EL_NEAREST] = nz, hn
+                ye, xe = (nz, hn) if same else (rz_, hr)
+                lanes[0, _FOL_EL_RANDOM], lanes[1, _FOL_EL_RANDOM] = ye, xe
+        hom_on = False
+        if used[W_H]:  # homing (20)-(21)
+            hom_on, ya, xa, ye, xe = _toward_args(home[0, i] - px, home[1, i] - py, home[2, i] - pz,
+                                                 True, vertical, arctan)
+            lanes[0, _HOM_AZ], lanes[1, _HOM_AZ] = ya, xa
+            lanes[0, _HOM_EL], lanes[1, _HOM_EL] = ye, xe
+        dis_on = False
+        if used[W_D]:  # dispersion (22)-(23)
+            if disp == CENTROID:
+                has = close_n > 0
+                if has:
+                    tx, ty, tz = qx / close_n, qy / close_n, qz / close_n
+                else:
+                    tx, ty, tz = 0.0, 0.0, 0.0
+            elif disp == NEAREST:
+                has = best_d < dmin_now
+                tx, ty, tz = (nx, ny, nz) if has else (0.0, 0.0, 0.0)
+            else:
+                has = w_n > 0
+                if has:
+                    tx, ty, tz = wx / w_n, wy / w_n, wz / w_n
+                else:
+                    tx, ty, tz = 0.0, 0.0, 0.0
+            if printed22:  # (22) as printed: the azimuth of (dx, -dy), the elevation away
+                tx, ty, tz = tx, -ty, -tz
+            else:
+                tx, ty, tz = -tx, -ty, -tz
+            dis_on, ya, xa, ye, xe = _toward_args(tx, ty, tz, has, vertical, arctan)
+            lanes[0, _DIS_AZ], lanes[1, _DIS_AZ] = ya, xa
+            lanes[0, _DIS_EL], lanes[1, _DIS_EL] = ye, xe
+        ali_on = used[W_A] and own_n > 0  # alignment (24)-(25)
+        ali_sum = not arithmetic and not hypot(sin_s, cos_s) < 1e-12
+        if ali_on and ali_sum:
+            lanes[0, _ALI_AZ], lanes[1, _ALI_AZ] = sin_s, cos_s
+        atan2_lanes(lanes)
+        # the avoidance turn (27)-(30), worked out only where its weight is not zero: with weight 0
+        # its term W5 * 0 * angle is a zero of either sign, and +0 stands for it (a zero's sign
+        # could only show where every other term is zero too, and wrap(psi + 0) is +0 either way)
+        if w_av != 0.0:
+            f1 = _turn_direction(pref, rx, ry, cx, cy, turn,
+                                    iprm[I_TURN_TABLE] == TURN_PRINTED_LAST)
+            f2 = 1.0 if rz >= cz else -1.0
+            psi_av = _wrap(pref + f1 * PI / 2)
+            theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
+            dpsi = W5 * w_av * _wrap(psi_av - psi)
+            dtheta = W5 * w_av * (theta_av - theta)
         else:
-            sx = nx / hn if hn > 0 else 1.0
-            sy = ny / hn if hn > 0 else 0.0
-            sx += rx_ / hr if hr > 0 else 1.0
-            sy += ry_ / hr if hr > 0 else 0.0
-            if hypot(sy, sx) < 1e-12:
-                lanes[0, _FOL_AZ], lanes[1, _FOL_AZ] = ny, nx
-            else:
-                lanes[0, _FOL_AZ], lanes[1, _FOL_AZ] = sy, sx
-        if vertical:  # the elevation is the mean of both neighbours'
-            lanes[0, _FOL_EL_NEAREST], lanes[1, _FOL_EL_NEAREST] = nz, hn
-            ye, xe = (nz, hn) if same else (rz_, hr)
-            lanes[0, _FOL_EL_RANDOM], lanes[1, _FOL_EL_RANDOM] = ye, xe
-    hom_on = False
-    if used[2]:  # homing (20)-(21)
-        hom_on, ya, xa, ye, xe = _toward_args(home[0, i] - px, home[1, i] - py, home[2, i] - pz,
-                                             True, vertical, arctan)
-        lanes[0, _HOM_AZ], lanes[1, _HOM_AZ] = ya, xa
-        lanes[0, _HOM_EL], lanes[1, _HOM_EL] = ye, xe
-    dis_on = False
-    if used[3]:  # dispersion (22)-(23)
-        if disp == 0:
-            has = close_n > 0
-            if has:
-                tx, ty, tz = qx / close_n, qy / close_n, qz / close_n
-            else:
-                tx, ty, tz = 0.0, 0.0, 0.0
-        elif disp == 1:
-            has = best_d < dmin_now
-            tx, ty, tz = (nx, ny, nz) if has else (0.0, 0.0, 0.0)
-        else:
-            has = w_n > 0
-            if has:
-                tx, ty, tz = wx / w_n, wy / w_n, wz / w_n
-            else:
-                tx, ty, tz = 0.0, 0.0, 0.0
-        if printed22:  # (22) as printed: the azimuth of (dx, -dy), the elevation away
-            tx, ty, tz = tx, -ty, -tz
-        else:
-            tx, ty, tz = -tx, -ty, -tz
-        dis_on, ya, xa, ye, xe = _toward_args(tx, ty, tz, has, vertical, arctan)
-        lanes[0, _DIS_AZ], lanes[1, _DIS_AZ] = ya, xa
-        lanes[0, _DIS_EL], lanes[1, _DIS_EL] = ye, xe
-    ali_on = used[4] and own_n > 0  # alignment (24)-(25)
-    ali_sum = not arithmetic and not hypot(sin_s, cos_s) < 1e-12
-    if ali_on and ali_sum:
-        lanes[0, _ALI_AZ], lanes[1, _ALI_AZ] = sin_s, cos_s
-    atan2_lanes(lanes)
-    # the avoidance turn (27)-(30), worked out only where its weight is not zero: with weight 0
-    # its term W5 * 0 * angle is a zero of either sign, and +0 stands for it (a zero's sign
-    # could only show where every other term is zero too, and wrap(psi + 0) is +0 either way)
-    if w_av != 0.0:
-        f1 = _turn_direction(pref, rx, ry, cx, cy, turn, iprm[14] == 1)
-        f2 = 1.0 if rz >= cz else -1.0
-        psi_av = _wrap(pref + f1 * PI / 2)
-        theta_av = _clip(tref + f2 * PI / 2, -theta_max, theta_max) if vertical else 0.0
-        dpsi = W5 * w_av * _wrap(psi_av - psi)
-        dtheta = W5 * w_av * (theta_av - theta)
-    else:
-        dpsi = dtheta = 0.0
-    if coh_on:
-        dpsi += w_c * _wrap(lanes[2, _COH_AZ] - psi)
-        t_t = lanes[2, _COH_EL] if vertical else 0.0
-        dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
-    if fol_on:
-        p_t = p_fol if fol_mean else lanes[2, _FOL_AZ]
-        t_t = 0.5 * (lanes[2, _FOL_EL_NEAREST] + lanes[2, _FOL_EL_RANDOM]) if vertical else 0.0
-        dpsi += W1 * _wrap(p_t - psi)
-        dtheta += W1 * (_clip(t_t, -theta_max, theta_max) - theta)
-    if hom_on:
-        dpsi += W2 * _wrap(lanes[2, _HOM_AZ] - psi)
-        t_t = lanes[2, _HOM_EL] if vertical else 0.0
-        dtheta += W2 * (_clip(t_t, -theta_max, theta_max) - theta)
-    if dis_on:
-        dpsi += W3 * _wrap(lanes[2, _DIS_AZ] - psi)
-        t_t = lanes[2, _DIS_EL] if vertical else 0.0
-        dtheta += W3 * (_clip(t_t, -theta_max, theta_max) - theta)
-    if ali_on:
-        p_t = ps_s / own_n if arithmetic else (lanes[2, _ALI_AZ] if ali_sum else psi)
-        t_t = th_s / own_n
-        dpsi += W4 * _wrap(p_t - psi)
-        dtheta += W4 * (_clip(t_t, -theta_max, theta_max) - theta)
-    if not vertical:
-        dtheta = 0.0
-    k = prm[1]
-    return (_clip(k * dpsi, -prm[12], prm[12]), _clip(k * dtheta, -prm[13], prm[13]), alien)
+            dpsi = dtheta = 0.0
+        if coh_on:
+            dpsi += w_c * _wrap(lanes[2, _COH_AZ] - psi)
+            t_t = lanes[2, _COH_EL] if vertical else 0.0
+            dtheta += w_c * (_clip(t_t, -theta_max, theta_max) - theta)
+        if fol_on:
+            p_t = p_fol if fol_mean else lanes[2, _FOL_AZ]
+            t_t = 0.5 * (lanes[2, _FOL_EL_NEAREST] + lanes[2, _FOL_EL_RANDOM]) if vertical else 0.0
+            dpsi += W1 * _wrap(p_t - psi)
+            dtheta += W1 * (_clip(t_t, -theta_max, theta_max) - theta)
+        if hom_on:
+            dpsi += W2 * _wrap(lanes[2, _HOM_AZ] - psi)
+            t_t = lanes[2, _HOM_EL] if vertical else 0.0
+            dtheta += W2 * (_clip(t_t, -theta_max, theta_max) - theta)
+        if dis_on:
+            dpsi += W3 * _wrap(lanes[2, _DIS_AZ] - psi)
+            t_t = lanes[2, _DIS_EL] if vertical else 0.0
+            dtheta += W3 * (_clip(t_t, -theta_max, theta_max) - theta)
+        if ali_on:
+            p_t = ps_s / own_n if arithmetic else (lanes[2, _ALI_AZ] if ali_sum else psi)
+            t_t = th_s / own_n
+            dpsi += W4 * _wrap(p_t - psi)
+            dtheta += W4 * (_clip(t_t, -theta_max, theta_max) - theta)
+        if not vertical:
+            dtheta = 0.0
+        k = prm[P_K]
+        eta[0, i] = _clip(k * dpsi, -prm[P_ETA_H_MAX], prm[P_ETA_H_MAX])
+        eta[1, i] = _clip(k * dtheta, -prm[P_ETA_V_MAX], prm[P_ETA_V_MAX])
+        alien_eval[i - lo_i] = alien
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _cell_sort(S: np.ndarray, base: int, N: int,
                side: float) -> tuple[int, int, int, np.ndarray, np.ndarray, np.ndarray]:
     """The run at ``base`` on a grid of side at least ``side`` from its lowest corner: the
@@ -516,7 +586,7 @@ def _cell_sort(S: np.ndarray, base: int, N: int,
     return nxc, nyc, nzc, cell_of, counts, order
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _grid_scan(S: np.ndarray, base: int, N: int, nxc: int, nyc: int, nzc: int,
                counts: np.ndarray, order: np.ndarray, cell_of: np.ndarray, i: int,
                cutoff: float, reach: np.ndarray, out: np.ndarray, at: int, end: int) -> int:
@@ -606,7 +676,7 @@ def cell_order(S: np.ndarray, B: int, N: int, side: float) -> np.ndarray:
     return perm
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _track_range(S: np.ndarray, group: np.ndarray, orig: np.ndarray, base: int, N: int,
                  M: int, dense: bool,
                  cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray,
@@ -641,7 +711,7 @@ def _track_range(S: np.ndarray, group: np.ndarray, orig: np.ndarray, base: int, 
     return sep, between, nc
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _all_pairs_range(S: np.ndarray, group: np.ndarray, base: int, N: int, u0: int,
                      u1: int) -> tuple[float, float]:
     """Smallest distance and smallest between-group distance over every pair ``u < v`` with
@@ -663,7 +733,7 @@ def _all_pairs_range(S: np.ndarray, group: np.ndarray, base: int, N: int, u0: in
     return sep, between
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _track_dense(S: np.ndarray, group: np.ndarray, orig: np.ndarray, b: int, N: int, M: int,
                  cand_start: np.ndarray, cand_count: np.ndarray, cand_buf: np.ndarray,
                  radius: float, min_sep: np.ndarray, min_between: np.ndarray,
@@ -678,7 +748,7 @@ def _track_dense(S: np.ndarray, group: np.ndarray, orig: np.ndarray, b: int, N: 
         min_between[b] = between
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise,
              reach) -> None:
     """Step start of UAVs ``lo_i .. hi_i - 1``: avoidance memory and the perceived-offset bound
@@ -694,7 +764,7 @@ def _prepare(lo_i: int, hi_i: int, k: int, S, psi_ref, theta_ref, engaged, noise
             reach[i] = 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, noise,
                   trig, nbr, group, evaluate: bool) -> None:
     """The stage state ``Y`` of RK4 stage ``stage``, the sines and cosines of its angles
@@ -726,7 +796,7 @@ def _stage_inputs(stage: int, lo_i: int, hi_i: int, k: int, dt: float, S, K, Y, 
             nbr[i, 7] = group[i]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _scores(lo_i: int, hi_i: int, k: int, N: int, keys, orig, cand_start, cand_count,
             cand_buf, scores) -> None:
     """The following rule's random draw (:func:`_score`) of every candidate of
@@ -767,47 +837,43 @@ def _stage_rates(stage: int, lo_i: int, hi_i: int, k: int, N: int, dense: bool,
     with the safety filter on (``iprm`` ``safety``) the rules' turn goes through
     :func:`~swarmstab.stability.kernel_safety.safety_turn` (``stable``, ``sprm``) and
     ``overrides[i]`` counts the steps at which it changed."""
-    prm_t, iprm_t, nom_t, alien_t, used_t = _scalars(prm, iprm, w_nom, w_alien, used)
-    V = prm_t[0]
-    lanes = lane_buffer()  # the rules' arc tangents, asked and answered per UAV
-    safe_on = evaluate and iprm_t[15] == 1
-    room = 1
-    if safe_on:  # the filter's constraints: at most one per candidate
+    V = prm[P_V]
+    safe_on = evaluate and iprm[I_SAFETY] == SAFETY_HJ
+    if evaluate:
+        alien_eval = np.empty(hi_i - lo_i, dtype=np.bool_)
+        rule_commands(lo_i, hi_i, k, N, dense, Y, nbr, orig, home, keys, psi_ref, theta_ref,
+                       cand_start, cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
+                       scores, eta, alien_eval)
+        if stage == 0:
+            for i in range(lo_i, hi_i):
+                alien_now[i] = alien_eval[i - lo_i]
+    if safe_on:
+        room = 1  # the filter's constraints: at most one per candidate
         if dense:
             room = N
         else:
             for i in range(lo_i, hi_i):
                 room = max(room, cand_count[i])
-    cons = np.empty((2, room))
-    vals = np.empty(4)
-    for i in range(lo_i, hi_i):
-        if evaluate:
+        cons = np.empty((2, room))
+        vals = np.empty(4)
+        rho = prm[P_RHO]
+        for i in range(lo_i, hi_i):
             base = (i // N) * N
             n_c = -N if dense else cand_count[i]
             lo_c = base if dense else cand_start[i]
-            # the key only where the draws are made here (dense): on the cell list the draws
-            # are read from ``scores``, and the key's row, read in cell order, is a cache miss
-            # per UAV and stage at N = 1e5 (1.06x-1.1x there)
-            key = keys[k, orig[i]] if dense else np.uint64(0)
-            eh, ev, al = uav_command(i, Y, nbr, base, orig, key, home, psi_ref,
-                                     theta_ref, cand_buf, n_c, lo_c, prm_t, iprm_t,
-                                     nom_t, alien_t, used_t, turn, lanes, scores)
-            if safe_on:
-                eh, changed = safety_turn(i, eh, Y, trig[0, i], trig[1, i], nbr, cand_buf,
-                                          n_c, lo_c, prm_t[2], stable, sprm, cons, vals)
-                if changed and stage == 0:
-                    overrides[i] += 1
+            eh, changed = safety_turn(i, eta[0, i], Y, trig[0, i], trig[1, i], nbr, cand_buf,
+                                      n_c, lo_c, rho, stable, sprm, cons, vals)
+            if changed and stage == 0:
+                overrides[i] += 1
             eta[0, i] = eh
-            eta[1, i] = ev
-            if stage == 0:
-                alien_now[i] = al
+    for i in range(lo_i, hi_i):
         r = agent_rates(trig[0, i], trig[1, i], trig[2, i], trig[3, i], V, eta[0, i],
                         eta[1, i])
         for c in range(5):
             K[stage, c, i] = r[c]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _update(lo_i: int, hi_i: int, dt: float, theta_max: float, S, K, engaged,
             alien_now) -> None:
     """The RK4 update of ``lo_i .. hi_i - 1``, the heading wrap and the pitch limit."""
@@ -820,84 +886,83 @@ def _update(lo_i: int, hi_i: int, dt: float, theta_max: float, S, K, engaged,
         engaged[i] = alien_now[i]
 
 
-def _copy(fn, name: str):
-    """A copy of the Python function ``fn`` under its own name (its own numba entry)."""
-    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__,
-                              fn.__closure__)
-    copy.__qualname__ = name
-    return copy
+@njit(cache=True, error_model="numpy")
+def _work_arrays(M: int, cand_size: int) -> tuple:
+    """The work arrays of a kernel call, allocated in each call (the cell list is built anew at
+    the first step of a call): memory that the allocator hands out again from call to call,
+    where a buffer kept by the caller is memory that each new backend touches for the first
+    time (at N = 1e5, in this machine's threads, up to 0.1 s for 20 MB). The candidates
+    (``cand_start``, ``cand_count``, ``cand_buf`` of ``cand_size`` slots) and their draws
+    ``scores`` are the cell list's."""
+    return (np.zeros(M, dtype=np.int64), np.zeros(M, dtype=np.int64), np.zeros(M),
+            np.empty((M, RECORD_SIZE)), np.empty((5, M)), np.empty((4, 5, M)),
+            np.empty((2, M)), np.zeros(M, dtype=np.bool_), np.empty((4, M)),
+            np.empty(cand_size, dtype=np.int64), np.empty(cand_size))
 
 
-# Called once per chunk of the cell-list path (not inlined: numba cannot inline these inside
-# a parallel loop there); the dense path inlines the originals.
-_jit = njit(cache=True, error_model="numpy")
-_prepare_chunk = _jit(_copy(_prepare.py_func, "_prepare_chunk"))
-_inputs_chunk = _jit(_copy(_stage_inputs.py_func, "_inputs_chunk"))
-_rates_chunk = _stage_rates
-_update_chunk = _jit(_copy(_update.py_func, "_update_chunk"))
-_scores_chunk = _jit(_copy(_scores.py_func, "_scores_chunk"))
-
-
-def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
-             w_nom, w_alien, used, turn, min_sep, min_between, contacts,
-             n_contacts, cand_size, stable, sprm, overrides):
+def _advance_dense(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
+                   w_nom, w_alien, used, turn, min_sep, min_between, contacts,
+                   n_contacts, cand_size, stable, sprm, overrides):
     """Advance ``keys.shape[0]`` steps in place; returns 0, or the candidate-buffer size
     needed (``> 0``) when ``cand_size`` slots were too few (the caller asks for more and
     repeats), or :data:`NOT_FINITE` when the cell list met a position that is not finite.
 
-    The candidate buffer, like every work array, is allocated here, in each call (the cell
-    list is built anew at the first step of a call): memory that the allocator hands out again
-    from call to call, where a buffer kept by the caller is memory that each new backend
-    touches for the first time (at N = 1e5, in this machine's threads, up to 0.1 s for 20 MB).
-
     Every per-UAV array is in position order, but for the following rule's keys
     ``keys[k, orig[i]]`` (``(steps, M)`` in batch order); ``orig`` maps positions to batch
     indices (the contact keys and the random draw's labels are batch indices). ``noise`` is
-    ``(steps, 3, M)``, or ``(steps, 3, 0)`` without noise. Dense search: the runs are
-    independent, so each thread takes whole runs through every step of the interval (no
-    barrier per stage). Cell list: per step the grid is built, then every stage runs over
-    chunks of :data:`CHUNK` UAVs in parallel.
+    ``(steps, 3, M)``, or ``(steps, 3, 0)`` without noise.
+
+    Dense search (every UAV of the run a candidate): the runs are independent, so each thread
+    takes whole runs through every step of the interval (no barrier per stage).
     """
-    B, N = iprm[8], iprm[6]
+    B, N = iprm[I_B], iprm[I_N]
     M = B * N
-    dense = iprm[7] == 1
-    sampled = iprm[5] == 1
-    dt, theta_max = prm[14], prm[10]
-    cutoff = prm[2] + prm[16]
+    dense = iprm[I_DENSE] == 1  # (a flag, not a literal: one compiled _stage_rates)
+    sampled = iprm[I_INTEGRATOR] == SAMPLED
+    dt, theta_max = prm[P_DT], prm[P_THETA_MAX]
     n_steps = keys.shape[0]
-    cand_start = np.zeros(M, dtype=np.int64)
-    cand_count = np.zeros(M, dtype=np.int64)
-    reach = np.zeros(M)
-    nbr = np.empty((M, RECORD_SIZE))
-    Y = np.empty((5, M))
-    K = np.empty((4, 5, M))
-    eta = np.empty((2, M))
-    alien_now = np.zeros(M, dtype=np.bool_)
-    trig = np.empty((4, M))
-    cand_buf = np.empty(cand_size, dtype=np.int64)  # the cell list's candidates
-    scores = np.empty(cand_size)  # their random draws at this step
-    if dense:
-        for b in prange(B):
-            lo_i, hi_i = b * N, (b + 1) * N
-            for k in range(n_steps):
-                _prepare(lo_i, hi_i, k, S, psi_ref, theta_ref, engaged, noise, reach)
-                _track_dense(S, group, orig, b, N, M, cand_start, cand_count, cand_buf, prm[15],
-                             min_sep, min_between, contacts, n_contacts, k)
-                for stage in range(4):
-                    evaluate = stage == 0 or not sampled
-                    _stage_inputs(stage, lo_i, hi_i, k, dt, S, K, Y, noise, trig, nbr, group,
-                                  evaluate)
-                    _stage_rates(stage, lo_i, hi_i, k, N, True, evaluate, Y, nbr, orig,
-                                 home, keys, psi_ref, theta_ref, trig, cand_start,
-                                 cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
-                                 eta, alien_now, K, scores, stable, sprm, overrides)
-                _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
-        return 0
+    (cand_start, cand_count, reach, nbr, Y, K, eta, alien_now, trig, cand_buf,
+     scores) = _work_arrays(M, cand_size)
+    for b in prange(B):
+        lo_i, hi_i = b * N, (b + 1) * N
+        for k in range(n_steps):
+            _prepare(lo_i, hi_i, k, S, psi_ref, theta_ref, engaged, noise, reach)
+            _track_dense(S, group, orig, b, N, M, cand_start, cand_count, cand_buf,
+                         prm[P_COLLISION_RADIUS], min_sep, min_between, contacts, n_contacts, k)
+            for stage in range(4):
+                evaluate = stage == 0 or not sampled
+                _stage_inputs(stage, lo_i, hi_i, k, dt, S, K, Y, noise, trig, nbr, group,
+                              evaluate)
+                _stage_rates(stage, lo_i, hi_i, k, N, dense, evaluate, Y, nbr, orig,
+                             home, keys, psi_ref, theta_ref, trig, cand_start,
+                             cand_count, cand_buf, prm, iprm, w_nom, w_alien, used, turn,
+                             eta, alien_now, K, scores, stable, sprm, overrides)
+            _update(lo_i, hi_i, dt, theta_max, S, K, engaged, alien_now)
+    return 0
+
+
+def _advance_cells(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm, iprm,
+                   w_nom, w_alien, used, turn, min_sep, min_between, contacts,
+                   n_contacts, cand_size, stable, sprm, overrides):
+    """:func:`_advance_dense`'s step on the cell list (same arguments and returns).
+
+    Cell list: per step the grid is built, then every stage runs over chunks of
+    :data:`CHUNK` UAVs in parallel.
+    """
+    B, N = iprm[I_B], iprm[I_N]
+    M = B * N
+    dense = iprm[I_DENSE] == 1  # (a flag, not a literal: one compiled _stage_rates)
+    sampled = iprm[I_INTEGRATOR] == SAMPLED
+    dt, theta_max = prm[P_DT], prm[P_THETA_MAX]
+    cutoff = prm[P_RHO] + prm[P_SKIN]
+    n_steps = keys.shape[0]
+    (cand_start, cand_count, reach, nbr, Y, K, eta, alien_now, trig, cand_buf,
+     scores) = _work_arrays(M, cand_size)
     chunks = (M + CHUNK - 1) // CHUNK
-    reuse = iprm[9]  # steps a cell list serves (its skin covers them; 1 with noise)
+    reuse = iprm[I_REUSE]  # steps a cell list serves (its skin covers them; 1 with noise)
     for k in range(n_steps):
         for q in prange(chunks):
-            _prepare_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), k, S, psi_ref, theta_ref, engaged,
+            _prepare(q * CHUNK, min(M, (q + 1) * CHUNK), k, S, psi_ref, theta_ref, engaged,
                      noise, reach)
         if k % reuse == 0:
             parts = (N + CHUNK - 1) // CHUNK
@@ -918,7 +983,7 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
             for q in prange(parts):
                 sp_, bt_, nc_ = _track_range(S, group, orig, base, N, M, False, cand_start,
                                              cand_count, cand_buf, q * CHUNK,
-                                             min(N, (q + 1) * CHUNK), prm[15],
+                                             min(N, (q + 1) * CHUNK), prm[P_COLLISION_RADIUS],
                                              contacts[b, k], 0, False)
                 part_sep[q], part_btw[q], part_nc[q + 1] = sp_, bt_, nc_
             for q in range(parts):
@@ -926,11 +991,12 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
             for q in prange(parts):
                 if part_nc[q + 1] > part_nc[q]:
                     _track_range(S, group, orig, base, N, M, False, cand_start, cand_count,
-                                 cand_buf, q * CHUNK, min(N, (q + 1) * CHUNK), prm[15],
+                                 cand_buf, q * CHUNK, min(N, (q + 1) * CHUNK),
+                                 prm[P_COLLISION_RADIUS],
                                  contacts[b, k], part_nc[q], True)
             n_contacts[b, k] = part_nc[parts]
             sep, between = np.min(part_sep), np.min(part_btw)
-            rho = prm[2]
+            rho = prm[P_RHO]
             if (sep > rho and min_sep[b] > rho) or (between > rho and min_between[b] > rho):
                 for q in prange(parts):  # no pair within rho seen: every pair, exactly
                     part_sep[q], part_btw[q] = _all_pairs_range(S, group, base, N, q * CHUNK,
@@ -942,29 +1008,41 @@ def _advance(S, psi_ref, theta_ref, engaged, group, orig, home, noise, keys, prm
             if between < min_between[b]:
                 min_between[b] = between
         for q in prange(chunks):
-            _scores_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), k, N, keys, orig, cand_start,
+            _scores(q * CHUNK, min(M, (q + 1) * CHUNK), k, N, keys, orig, cand_start,
                           cand_count, cand_buf, scores)
         for stage in range(4):
             evaluate = stage == 0 or not sampled
             for q in prange(chunks):
-                _inputs_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, dt, S, K, Y,
+                _stage_inputs(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, dt, S, K, Y,
                               noise, trig, nbr, group, evaluate)
             for q in prange(chunks):
-                _rates_chunk(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, False,
+                _stage_rates(stage, q * CHUNK, min(M, (q + 1) * CHUNK), k, N, dense,
                              evaluate, Y, nbr, orig, home, keys, psi_ref, theta_ref,
                              trig, cand_start, cand_count, cand_buf, prm, iprm,
                              w_nom, w_alien, used, turn, eta, alien_now, K, scores, stable,
                              sprm, overrides)
         for q in prange(chunks):
-            _update_chunk(q * CHUNK, min(M, (q + 1) * CHUNK), dt, theta_max, S, K, engaged,
+            _update(q * CHUNK, min(M, (q + 1) * CHUNK), dt, theta_max, S, K, engaged,
                     alien_now)
     return 0
 
 
 #: The kernel with threads over the UAVs (prange) and without (small batches).
-advance_parallel = njit(cache=True, parallel=True, error_model="numpy")(
-    _copy(_advance, "advance_parallel"))
-advance_serial = njit(cache=True, error_model="numpy")(_copy(_advance, "advance_serial"))
+def _copy(fn, name: str):
+    """A copy of the Python function ``fn`` under its own name (its own numba entry)."""
+    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__,
+                              fn.__closure__)
+    copy.__qualname__ = name
+    return copy
 
-__all__ = ["AVOIDANCE_CODES", "CELLS_EXTRA", "CELLS_PER_UAV", "IPRM", "NOT_FINITE", "PRM",
-           "SCHEME_CODES", "advance_parallel", "advance_serial", "cell_order", "uav_command"]
+
+#: The kernels: the dense search without threads (small batches) and with threads over the
+#: runs, and the cell list with threads over chunks of UAVs. Each compiles on its first call;
+#: a small batch compiles only the first (:func:`_stage_rates` is shared).
+advance_serial = njit(cache=True, error_model="numpy")(_copy(_advance_dense, "advance_serial"))
+advance_parallel = njit(cache=True, parallel=True, error_model="numpy")(
+    _copy(_advance_dense, "advance_parallel"))
+advance_cells = njit(cache=True, parallel=True, error_model="numpy")(_advance_cells)
+
+__all__ = ["CELLS_EXTRA", "CELLS_PER_UAV", "IPRM", "NOT_FINITE", "PRM", "advance_cells",
+           "advance_parallel", "advance_serial", "cell_order", "code", "rule_commands"]

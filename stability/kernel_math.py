@@ -1,5 +1,8 @@
-"""Elementary functions of the compiled kernel, inlined: arc tangents, sine and cosine, and the
-planar norm.
+"""Elementary functions of the compiled kernel: arc tangents, sine and cosine, and the planar
+norm. The lane loops (:func:`atan2_lanes`, :func:`sincos_rows`) and the kernels they call are
+inlined at numba's IR level, so that each loop is vectorised where it is used; the scalar
+helpers (:func:`wrap`, :func:`rem2pi`, :func:`hypot`) are ordinary compiled functions that LLVM
+inlines.
 
 The rules call the two-argument arc tangent ten times per UAV and rule evaluation (the
 azimuths and elevations of (12)-(25)); through libm each call is an out-of-line call into a
@@ -238,7 +241,7 @@ def sincos_rows(x: np.ndarray, sin_out: np.ndarray, cos_out: np.ndarray) -> None
 TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def rem2pi(x: float) -> float:
     """``numpy.remainder(x, 2 pi)``, bit for bit, without ``fmod`` on ``(-2 pi, 4 pi)``: there
     ``fmod(x, 2 pi)`` is ``x`` or (Sterbenz) the exact ``x - 2 pi``, and the sign fix-up of
@@ -252,13 +255,13 @@ def rem2pi(x: float) -> float:
     return np.remainder(x, TWO_PI)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def wrap(a: float) -> float:
     """:func:`swarmstab.stability.angles.wrap`, bit for bit."""
     return math.pi - rem2pi(math.pi - a)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def hypot(x: float, y: float) -> float:
     """``sqrt(x^2 + y^2)`` (no overflow scaling: the kernel's arguments are far from it)."""
     return math.sqrt(x * x + y * y)

@@ -70,7 +70,7 @@ def _lookup(table: np.ndarray, r_lo: float, r_hi: float, r: float, a1: float, a2
                     out[q] += w * node[q]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def safety_turn(i: int, eta_r: float, S: np.ndarray, cos_psi: float, sin_psi: float,
                 nbr: np.ndarray, cand: np.ndarray, n_cand: int, cand_lo: int, rho: float,
                 table: np.ndarray, sprm: np.ndarray, cons: np.ndarray,
@@ -78,7 +78,7 @@ def safety_turn(i: int, eta_r: float, S: np.ndarray, cos_psi: float, sin_psi: fl
     """``(eta_H, changed)`` of UAV ``i`` (heading's cosine and sine ``cos_psi``, ``sin_psi``):
     the filtered rules' command ``eta_r``.
 
-    The candidates are those of :func:`swarmstab.stability.kernel.uav_command` (``nbr[j]``:
+    The candidates are those of :func:`swarmstab.stability.kernel.rule_commands` (``nbr[j]``:
     :data:`swarmstab.stability.kernel.RECORD`); ``cons`` is a ``(2, >= count)`` work array
     for the constraints, ``vals`` one of 4 for a lookup.
     """

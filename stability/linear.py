@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 from swarmstab.derivations.errors import InputError
 from swarmstab.derivations.symbols import STATE
 from swarmstab.stability import compiled
-from swarmstab.stability.checks import check_number
+from swarmstab.support.checks import check_number
 
 STATE_NAMES = [str(s) for s in STATE]
 PARAMETERS = ("V", "k", "w_c", "V2", "eta_max")
@@ -130,7 +130,7 @@ class LocusRow:
         return asdict(self)
 
 
-#: Range kind of each locus parameter (:data:`swarmstab.stability.checks.RANGES`).
+#: Range kind of each locus parameter (:data:`swarmstab.support.checks.RANGES`).
 LOCUS_KINDS = {"V": "speed", "V2": "speed", "k": "gain", "w_c": "positive_weight",
                "eta_max": "acceleration"}
 #: Most points of one locus.

@@ -35,14 +35,10 @@ from scipy.integrate import solve_ivp
 
 from swarmstab.derivations.errors import CheckFailedError, InputError
 from swarmstab.stability import compiled
+from swarmstab.stability.angles import wrap
 
 RTOL = 1e-11
 ATOL = 1e-11
-
-
-def _wrap(a):  # arrays or floats, like numpy.remainder
-    """Angles wrapped to (-pi, pi]."""
-    return np.pi - np.remainder(np.pi - a, 2.0 * np.pi)
 
 
 def unpack(x: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -146,7 +142,7 @@ def normalise(x: np.ndarray, n: int) -> np.ndarray:
     c, s = math.cos(phi), math.sin(phi)
     R = np.array([[c, -s], [s, c]])
     Q = (P - P.mean(axis=0)) @ R.T
-    return pack(Q, _wrap(psi + phi))
+    return pack(Q, wrap(psi + phi))
 
 
 def _procrustes(A: np.ndarray, B: np.ndarray) -> tuple[float, np.ndarray]:
@@ -214,7 +210,7 @@ def _residual(u: np.ndarray, n: int, V: float, k: float, sigma: tuple[int, ...],
     xT = yT[:d]
     target = act(x0, n, phi, shift, sigma)
     F = xT - target
-    F[2::3] = _wrap(F[2::3])
+    F[2::3] = wrap(F[2::3])
     P0, psi0 = unpack(x0, n)
     phase = [P0[:, 0].mean(), P0[:, 1].mean(), psi0[0], float((x0 - x_ref) @ f_ref)]
     res = np.concatenate([F, phase])
@@ -276,7 +272,7 @@ def _shape(x: np.ndarray, n: int) -> np.ndarray:
     c, s = math.cos(-psi[0]), math.sin(-psi[0])
     R = np.array([[c, -s], [s, c]])
     rel = (P[1:] - P[0]) @ R.T
-    return np.column_stack([rel, _wrap(psi[1:] - psi[0])]).ravel()
+    return np.column_stack([rel, wrap(psi[1:] - psi[0])]).ravel()
 
 
 def _lift(q: np.ndarray, n: int) -> np.ndarray:
@@ -383,7 +379,7 @@ def analyse(x0: np.ndarray, T: float, sigma: tuple[int, ...], phi: float, shift:
     others, shift_mu = floquet(x0, T, sigma, V, k)
     return OrbitResult(
         n=n, speed=V, gain=k, sigma=tuple(int(s) for s in sigma), period=float(T),
-        distance_period=float(T * order), phi=float(_wrap(phi)),
+        distance_period=float(T * order), phi=float(wrap(phi)),
         shift=(float(shift[0]), float(shift[1])), x0=tuple(float(v) for v in x0),
         min_distance=d_min, max_distance=d_max,
         multipliers=tuple((float(m.real), float(m.imag)) for m in others),

@@ -47,7 +47,7 @@ from scipy.optimize import brentq
 
 from swarmstab.derivations.errors import CheckFailedError, InputError
 from swarmstab.derivations.store import derivation_version
-from swarmstab.stability.checks import check_choice, check_integer, check_number
+from swarmstab.support.checks import check_choice, check_integer, check_number
 
 #: The three encounter modes (see the module docstring).
 MODES = ("cooperative", "non-cooperative", "adversarial")

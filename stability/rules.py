@@ -18,14 +18,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarmstab.stability.angles import azimuth, circular_mean, direction_angles
+from swarmstab.stability.streams import GOLDEN, splitmix64
 
 #: Offsets shorter than this have no direction: a rule aimed at them is inactive
 #: (coincident UAVs, R = 0).
 COINCIDENT = 1e-9
 
-_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
-_MIX2 = np.uint64(0x94D049BB133111EB)
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 
 
 @dataclass(frozen=True)
@@ -106,10 +104,7 @@ def hashed_scores(keys: np.ndarray, targets: np.ndarray) -> np.ndarray:
     neighbour's label, not on the order in which pairs are evaluated.
     """
     with np.errstate(over="ignore"):
-        z = keys ^ (targets.astype(np.uint64) * _GOLDEN)
-        z = (z ^ (z >> np.uint64(30))) * _MIX1
-        z = (z ^ (z >> np.uint64(27))) * _MIX2
-        z = z ^ (z >> np.uint64(31))
+        z = splitmix64(keys ^ (targets.astype(np.uint64) * GOLDEN))
     return (z >> np.uint64(11)).astype(float)
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
 from swarmstab.derivations.errors import InputError
-from swarmstab.stability.checks import check_choice, check_integer, check_number, check_text
+from swarmstab.support.checks import check_choice, check_integer, check_number, check_text
 
 AVOIDANCE = ("none", "gca", "ica")
 COHESION_ZONES = ("beyond-d_min", "all")
@@ -276,7 +276,7 @@ class Scenario:
     safety_gamma: float = 1.0
     safety_grid: int = 48
 
-    #: kind of range (:data:`swarmstab.stability.checks.RANGES`) of each numeric field
+    #: kind of range (:data:`swarmstab.support.checks.RANGES`) of each numeric field
     NUMBER_KINDS: ClassVar[dict[str, str]] = {
         "V": "speed", "k": "gain", "rho": "range", "rho_col": "range", "rho_exp": "range",
         "d_min": "range", "d1": "range", "d2": "range", "ica_w_c": "weight",

@@ -11,12 +11,12 @@ import numpy as np
 from swarmstab.derivations.errors import InputError
 from swarmstab.stability.angles import wrap
 from swarmstab.stability.budget import check_memory, estimate_memory
-from swarmstab.stability.checks import check_integer
 from swarmstab.stability.metrics import CollisionTracker, frame_metrics
 from swarmstab.stability.neighbours import count_pairs, uses_kdtree
 from swarmstab.stability.scenario import Scenario
 from swarmstab.stability.streams import follow_keys, initial_generators, position_noise
 from swarmstab.stability.swarm import initial_state, layout_of
+from swarmstab.support.checks import check_integer
 
 Progress = Callable[[int, int], None]
 

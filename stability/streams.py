@@ -23,9 +23,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
-_MIX2 = np.uint64(0x94D049BB133111EB)
+#: SplitMix64's constants (Steele, Lea and Flood 2014): the golden-ratio increment and the two
+#: multipliers of its finaliser; the compiled kernel's draws use the same ones.
+GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+MIX2 = np.uint64(0x94D049BB133111EB)
 #: Stream identifiers: each kind of draw hashes under its own constant.
 NOISE_STREAM = np.uint64(0x6E6F697365)  # "noise"
 FOLLOW_STREAM = np.uint64(0x666F6C6C6F77)  # "follow"
@@ -34,8 +36,8 @@ FOLLOW_STREAM = np.uint64(0x666F6C6C6F77)  # "follow"
 def splitmix64(z: np.ndarray) -> np.ndarray:
     """The SplitMix64 finaliser (a bijection of uint64 with full avalanche)."""
     with np.errstate(over="ignore"):
-        z = (z ^ (z >> np.uint64(30))) * _MIX1
-        z = (z ^ (z >> np.uint64(27))) * _MIX2
+        z = (z ^ (z >> np.uint64(30))) * MIX1
+        z = (z ^ (z >> np.uint64(27))) * MIX2
         return z ^ (z >> np.uint64(31))
 
 
@@ -43,10 +45,10 @@ def hashed(seeds: Sequence[int], stream: np.uint64, counter: int, lanes: int) ->
     """uint64 hashes, shape ``(runs, lanes)``, of ``(seed, stream, counter, lane)``."""
     with np.errstate(over="ignore"):
         s = np.asarray([int(v) for v in seeds], dtype=np.uint64)[:, None]
-        z = splitmix64(s * _GOLDEN + stream)
-        z = splitmix64(z + np.uint64(counter) * _GOLDEN)
+        z = splitmix64(s * GOLDEN + stream)
+        z = splitmix64(z + np.uint64(counter) * GOLDEN)
         lane = np.arange(lanes, dtype=np.uint64)[None, :]
-        return splitmix64(z + (lane + np.uint64(1)) * _GOLDEN)
+        return splitmix64(z + (lane + np.uint64(1)) * GOLDEN)
 
 
 def _unit(h: np.ndarray) -> np.ndarray:
@@ -72,4 +74,5 @@ def initial_generators(seeds: Sequence[int]) -> list[np.random.Generator]:
     return [np.random.default_rng(np.random.SeedSequence(int(s)).spawn(1)[0]) for s in seeds]
 
 
-__all__ = ["follow_keys", "hashed", "initial_generators", "position_noise", "splitmix64"]
+__all__ = ["GOLDEN", "MIX1", "MIX2", "follow_keys", "hashed", "initial_generators",
+           "position_noise", "splitmix64"]

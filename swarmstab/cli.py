@@ -43,7 +43,7 @@ class _Parser(argparse.ArgumentParser):
 
 def _number(name: str, kind: str) -> Callable[[str], float]:
     """An argparse type: a number inside the documented range ``kind``."""
-    from swarmstab.stability.checks import check_number
+    from swarmstab.support.checks import check_number
 
     def parse(text: str) -> float:
         try:
@@ -73,7 +73,7 @@ def _count(name: str, lo: int = 1, hi: int = 10**6) -> Callable[[str], int]:
 
 def _print_json(payload: Any) -> None:
     """Strict JSON on stdout: non-finite numbers become null, listed under ``missing``."""
-    from swarmstab.stability.outputs import json_ready
+    from swarmstab.support.outputs import json_ready
 
     missing: dict[str, str] = {}
     plain = json_ready(payload, missing)
@@ -163,10 +163,10 @@ def _cmd_errata(args: argparse.Namespace) -> int:
 def _numerical_errata() -> tuple:
     """Errata items whose evidence comes from simulation, when the committed report results
     for them are current (nothing is computed here)."""
-    from swarmstab.report import cache
+    from swarmstab.validation import store
     from swarmstab.validation.evidence import settle_erratum
 
-    census, orbit_rows = cache.cached_rows("census"), cache.cached_rows("orbits")
+    census, orbit_rows = store.cached_rows("census"), store.cached_rows("orbits")
     if census is None or orbit_rows is None:
         return ()
     return (settle_erratum(census, orbit_rows),)
@@ -177,11 +177,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from swarmstab.stability.describe import describe_batch, describe_run
-    from swarmstab.stability.outputs import PLOT_FORMATS, OutputSet, check_output_file
-    from swarmstab.stability.progress import Progress
     from swarmstab.stability.scenario_io import apply_overrides, load_scenario
     from swarmstab.stability.simulate import simulate
+    from swarmstab.support.describe import describe_batch, describe_run
+    from swarmstab.support.outputs import PLOT_FORMATS, OutputSet, check_output_file
+    from swarmstab.support.progress import Progress
 
     plot_path = check_output_file(args.plot, "--plot", PLOT_FORMATS) \
         if args.plot is not None else None
@@ -259,59 +259,23 @@ def _experiment_dir(args: argparse.Namespace) -> Path | None:
     """Validate ``--out`` (a directory, created only once every argument is valid)."""
     if args.out is None:
         return None
-    from swarmstab.stability.outputs import check_output_dir
+    from swarmstab.support.outputs import check_output_dir
 
     return check_output_dir(args.out, "--out")
 
 
-def _print_rows(title: str, rows: list[dict], columns: Sequence[tuple[str, str]]) -> None:
-    from swarmstab.stability.describe import format_table
-
-    print(title)
-    for line in format_table(rows, columns):
-        print(line)
-
-
-def _cmd_validate(args: argparse.Namespace) -> int:
-    from swarmstab.validation import basins, census, eigen_fit, nuav, orbits, radius
-    from swarmstab.validation import safety as safety_experiment
+def _run_experiments(args: argparse.Namespace, names: list[str], options: dict[str, Any],
+                     out: Path | None) -> dict[str, list[dict]]:
+    """Run the registry's experiments ``names`` (their tasks at ``--quick``'s size, with the
+    single-case ``options``) on the pool or the cluster; their summarised rows by name. With
+    ``out``, each experiment's rows, extra files and (unless ``--no-figures``) figures are
+    written there."""
+    from swarmstab.support.outputs import write_text_atomic
+    from swarmstab.validation import registry
     from swarmstab.validation.runner import run_tasks
 
-    _use_backend(args)
-    single = any(v is not None for v in (args.n, args.speed, args.gain, args.seed))
-    if single and args.experiment not in ("radius", "orbits", "basins"):
-        raise InputError("--n, --speed, --gain and --seed apply to 'validate radius', "
-                         "'orbits' and 'basins' only")
-    if args.experiment == "basins" and args.n not in (None, 3):
-        raise InputError(f"basins are drawn for n = 3 UAVs, got --n {args.n}")
-    if args.experiment == "basins" and args.seed is not None:
-        raise InputError("--seed does not apply to 'validate basins' (its starts are a grid)")
-    if (args.grid is not None or args.slice) and args.experiment != "basins":
-        raise InputError("--grid and --slice apply to 'validate basins' only")
-    out = _experiment_dir(args)
-    if single:  # one case: the named values, in 3D
-        radius_tasks = [t for t in radius.tasks(
-            quick=args.quick, n_values=[args.n or 5], speed=args.speed or 20.0,
-            gain=args.gain or 1.0, seed=args.seed or 0) if t.kwargs["dims"] == 3]
-    else:
-        radius_tasks = radius.tasks(quick=args.quick)
-    modules = {"eigen": eigen_fit, "radius": radius, "census": census, "nuav": nuav,
-               "orbits": orbits, "basins": basins, "safety": safety_experiment}
-    makers = {
-        "eigen": lambda: eigen_fit.tasks(quick=args.quick),
-        "radius": lambda: radius_tasks,
-        "census": lambda: census.tasks(quick=args.quick),
-        "nuav": lambda: nuav.tasks(quick=args.quick),
-        "orbits": lambda: orbits.tasks(quick=args.quick, V=args.speed or 20.0,
-                                       k=args.gain or 1.0, n=args.n, seed=args.seed),
-        "basins": lambda: basins.tasks(quick=args.quick, grid=args.grid,
-                                       slices=tuple(args.slice or basins.SLICES),
-                                       V=args.speed or 20.0, k=args.gain or 1.0),
-        "safety": lambda: safety_experiment.tasks(quick=args.quick),
-    }
-    names = [n for n in makers if n != "basins"] if args.experiment == "all" \
-        else [args.experiment]
-    tasks = {name: makers[name]() for name in names}
+    size = "quick" if args.quick else "full"
+    tasks = {name: registry.get(name).tasks(size, **options) for name in names}
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     results = {}
@@ -320,47 +284,54 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
                                       progress=None if not args.quiet else False,
                                       client=client)
-    if "basins" in results:
-        blocks = results["basins"]
-        results["basins"] = basins.summarise(blocks)
-        if out is not None and not args.no_figures:
-            from swarmstab.validation.figures import basin_figures
-
-            basin_figures(blocks, out)
     for name in names:
-        rows = results[name]
-        if name == "eigen":
-            summary = eigen_fit.observed_orders(rows)
-            for r in rows:
-                r.update(summary)
-            if out is not None:
-                from swarmstab.stability.outputs import json_ready, write_text_atomic
+        exp = registry.get(name)
+        blocks = results[name]
+        results[name] = exp.summarise(blocks)
+        if out is None:
+            continue
+        for filename, text in exp.files(results[name]).items():
+            write_text_atomic(out / filename, text)
+        if not getattr(args, "no_figures", False):
+            exp.figures(blocks, out)
+    return results
 
-                write_text_atomic(out / "eigen_orders.json",
-                                  json.dumps(json_ready(summary), indent=1, allow_nan=False))
-        if out is not None and rows and not args.no_figures and name != "basins":
-            from swarmstab.validation.figures import experiment_figures
 
-            experiment_figures(name, rows, out)
-        results[name] = rows
+def _print_results(command: str, results: dict[str, list[dict]], out: Path | None) -> None:
+    from swarmstab.validation import registry
+
+    for name, rows in results.items():
+        where = f", written to {out}" if out else ""
+        print(f"== {command} {name}: {len(rows)} rows{where}")
+        print(registry.get(name).text(rows), end="")
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from swarmstab.validation import registry
+
+    _use_backend(args)
+    options = {"n": args.n, "speed": args.speed, "gain": args.gain, "seed": args.seed,
+               "grid": args.grid, "slice": args.slice}
+    names = [e.name for e in registry.experiments("validate", in_all=True)] \
+        if args.experiment == "all" else [args.experiment]
+    if args.experiment == "all" and any(v is not None for v in options.values()):
+        raise InputError("--n, --speed, --gain, --seed, --grid and --slice apply to one "
+                         "experiment, not to 'validate all'")
+    for name in names:  # refuse an option that does not apply before any work
+        registry.get(name).tasks("quick", **options)
+    out = _experiment_dir(args)
+    results = _run_experiments(args, names, options, out)
     if args.json:
         _print_json(results[names[0]] if len(names) == 1 else results)
         return 0
-    for name, rows in results.items():
-        where = f", written to {out}" if out else ""
-        _print_rows(f"== validate {name}: {len(rows)} rows{where}", rows,
-                    modules[name].TEXT_COLUMNS)
-        if name == "eigen" and rows:
-            print(f"  observed order in epsilon {rows[0]['order_in_epsilon']:.3g}, in dt "
-                  f"{rows[0]['order_in_dt']:.3g}")
+    _print_results("validate", results, out)
     return 0
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from swarmstab.stability.outputs import json_ready, write_text_atomic
-    from swarmstab.validation import reproduce
+    from swarmstab.support.outputs import json_ready, write_text_atomic
+    from swarmstab.validation import registry, reproduce
     from swarmstab.validation.reproduce_figures import curve_figures, trajectory_figures
-    from swarmstab.validation.runner import run_tasks
 
     _use_backend(args)
     if args.what == "readings":
@@ -370,23 +341,11 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     out = _experiment_dir(args)
     if out is None and args.what == "figures":
         raise InputError("reproduce figures needs --out DIR")
-    names = list(reproduce.NAMES) if args.what == "all" else (
-        [] if args.what == "figures" else [args.what])
-    tasks = {name: reproduce.tasks(name, args.quick, args.seeds) for name in names}
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-    results = {}
-    with _sweep_client(args) as client:
-        for name in names:
-            results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
-                                      progress=None if not args.quiet else False,
-                                      client=client)
+    names = [e.name for e in registry.experiments("reproduce", in_all=True)] \
+        if args.what == "all" else ([] if args.what == "figures" else [args.what])
+    results = _run_experiments(args, names, {"seeds": args.seeds}, out)
     claims = reproduce.claims_summary(results)
     if out is not None:
-        for name in ("table1", "table2"):
-            if name in results:
-                write_text_atomic(out / f"{name}_side_by_side.md",
-                                  reproduce.side_by_side(name, results[name]))
         if claims:
             write_text_atomic(out / "claims.json",
                               json.dumps(json_ready(claims), indent=1, allow_nan=False))
@@ -397,10 +356,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         _print_json(results[names[0]] if len(names) == 1 else {**results, "claims": claims})
         return 0
     for name, rows in results.items():
-        if name in ("table1", "table2"):
-            print(f"== {name}\n" + reproduce.side_by_side(name, rows))
-        else:
-            _print_rows(f"== {name}: {len(rows)} rows", rows, reproduce.TEXT_COLUMNS[name])
+        title = f"== {name}" if name in ("table1", "table2") else f"== {name}: {len(rows)} rows"
+        print(title)
+        print(registry.get(name).text(rows), end="")
     for c in claims:
         print(f"claim {c['claim']}: {'holds' if c['holds'] else 'does not hold'} "
               f"(measured {c['measured']}; {c['criterion']})")
@@ -409,7 +367,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 def _cmd_readings(args: argparse.Namespace) -> int:
     """``reproduce readings``: the readings audit (:mod:`swarmstab.validation.readings`)."""
-    from swarmstab.stability.outputs import json_ready, write_text_atomic
+    from swarmstab.support.outputs import json_ready, write_text_atomic
     from swarmstab.validation import readings
 
     if args.seeds is not None:
@@ -436,8 +394,8 @@ def _cmd_readings(args: argparse.Namespace) -> int:
                                  client=client)
     write_text_atomic(out / "readings.json", json.dumps(json_ready(doc), indent=1,
                                                           allow_nan=False))
-    from swarmstab.stability.outputs import write_atomic
-    from swarmstab.stability.plotting import plot_factor_effects
+    from swarmstab.support.outputs import write_atomic
+    from swarmstab.validation.plots import plot_factor_effects
     from swarmstab.validation.readings_text import summary_lines
 
     write_atomic(out / "readings_effects.png", lambda p: plot_factor_effects(p, doc["factors"]))
@@ -475,8 +433,8 @@ _LOCUS_UNITS = {"V": "m/s", "V2": "m/s", "k": "m/s^2 per rad", "w_c": "", "eta_m
 
 
 def _cmd_safety(args: argparse.Namespace) -> int:
-    from swarmstab.stability.outputs import PLOT_FORMATS, OutputSet, check_output_file
     from swarmstab.stability.reachability import EncounterParams, check_grid, unsafe_set
+    from swarmstab.support.outputs import PLOT_FORMATS, OutputSet, check_output_file
 
     plot_path = check_output_file(args.plot, "--plot", PLOT_FORMATS) \
         if args.plot is not None else None
@@ -531,7 +489,7 @@ def _cmd_locus(args: argparse.Namespace) -> int:
 
     plot_path = None
     if args.plot is not None:
-        from swarmstab.stability.outputs import PLOT_FORMATS, check_output_file
+        from swarmstab.support.outputs import PLOT_FORMATS, check_output_file
 
         plot_path = check_output_file(args.plot, "--plot", PLOT_FORMATS)
     values = _parse_values(args.values)
@@ -547,8 +505,8 @@ def _cmd_locus(args: argparse.Namespace) -> int:
     if args.eta_max is None and args.parameter != "eta_max":
         fixed += ", no load-factor limit"
     if plot_path is not None:
-        from swarmstab.stability.outputs import write_atomic
         from swarmstab.stability.plotting import plot_loci
+        from swarmstab.support.outputs import write_atomic
 
         write_atomic(plot_path, lambda tmp: plot_loci(tmp, {args.parameter: rows}, fixed))
     if args.json:
@@ -571,7 +529,7 @@ def _cmd_locus(args: argparse.Namespace) -> int:
 
 def _cmd_report(args: argparse.Namespace) -> int:
     from swarmstab.report.build import build, check, default_out_dir
-    from swarmstab.stability.outputs import check_output_dir
+    from swarmstab.support.outputs import check_output_dir
 
     out = check_output_dir(args.out, "--out") if args.out is not None else default_out_dir()
     if args.check:
@@ -630,22 +588,15 @@ def _use_backend(args: argparse.Namespace) -> str:
     return name
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``swarmstab`` command."""
-    from swarmstab.stability.describe import metric_help
-    from swarmstab.stability.scenario import PRESETS  # cheap: no SymPy
-
-    parser = _Parser(prog="swarmstab", description=DESCRIPTION,
-                     formatter_class=argparse.RawDescriptionHelpFormatter,
-                     epilog="Run 'swarmstab COMMAND --help' for the options of a command.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
-                                metavar="COMMAND")
-    raw = argparse.RawDescriptionHelpFormatter
-
+def _add_derive(sub: Any) -> None:
+    """The ``derive`` subcommand's options."""
     p = sub.add_parser("derive", help="print the derived equations, equilibrium and spectrum")
     p.add_argument("--latex", action="store_true", help="print LaTeX instead of text")
     p.set_defaults(run=_cmd_derive)
 
+
+def _add_eigen(sub: Any) -> None:
+    """The ``eigen`` subcommand's options."""
     p = sub.add_parser("eigen", help="equilibrium and eigenvalue/damping table at (V, k)")
     p.add_argument("--speed", type=_number("speed", "speed"), required=True,
                    help="speed V (m/s, 0.001 to 1e4)")
@@ -658,6 +609,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_cmd_eigen)
 
+
+def _add_simulate(sub: Any) -> None:
+    """The ``simulate`` subcommand's options."""
+    raw = argparse.RawDescriptionHelpFormatter
+    from swarmstab.stability.scenario import PRESETS  # cheap: no SymPy
+    from swarmstab.support.describe import metric_help
     p = sub.add_parser(
         "simulate", help="run the nonlinear swarm simulator on a preset or a TOML scenario",
         formatter_class=raw,
@@ -678,11 +635,16 @@ def build_parser() -> argparse.ArgumentParser:
     _backend_option(p)
     p.set_defaults(run=_cmd_simulate)
 
+
+def _add_validate(sub: Any) -> None:
+    """The ``validate`` subcommand's options."""
     p = sub.add_parser("validate", help="hold the derivation against the nonlinear simulator",
                        epilog="an interrupted run with --out resumes from the rows written")
-    p.add_argument("experiment", choices=["eigen", "radius", "census", "nuav", "orbits",
-                                          "basins", "safety", "all"],
-                   help="an experiment; 'all' runs every one but basins")
+    from swarmstab.validation import registry  # a table of names: imports no experiment
+
+    others = ", ".join(e.name for e in registry.experiments("validate", in_all=False))
+    p.add_argument("experiment", choices=[*registry.names("validate"), "all"],
+                   help=f"an experiment; 'all' runs every one but {others}")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--out", metavar="DIR", help="write rows (jsonl, csv, json) to DIR")
     p.add_argument("--jobs", type=_count("--jobs", 1, 512), default=1,
@@ -707,10 +669,14 @@ def build_parser() -> argparse.ArgumentParser:
     _scheduler_option(p)
     p.set_defaults(run=_cmd_validate)
 
+
+def _add_reproduce(sub: Any) -> None:
+    """The ``reproduce`` subcommand's options."""
     p = sub.add_parser("reproduce", help="the paper's section 5 experiments, side by side",
                        epilog="an interrupted run with --out resumes from the rows written")
-    p.add_argument("what", choices=["table1", "table2", "fig14", "sensor-range", "sensitivity",
-                                    "encounters", "figures", "all", "readings"],
+    from swarmstab.validation import registry  # a table of names: imports no experiment
+
+    p.add_argument("what", choices=[*registry.names("reproduce"), "figures", "all"],
                    help="an experiment; 'readings' is the readings audit (screen and refine "
                    "every reading and unstated parameter; not part of 'all')")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
@@ -729,6 +695,9 @@ def build_parser() -> argparse.ArgumentParser:
     _scheduler_option(p)
     p.set_defaults(run=_cmd_reproduce)
 
+
+def _add_report(sub: Any) -> None:
+    """The ``report`` subcommand's options."""
     p = sub.add_parser("report", help="build the derivation report (Markdown, HTML, figures)")
     p.add_argument("--out", metavar="DIR", help="output directory (default: report/ of the "
                    "source checkout, else ./swarmstab-report)")
@@ -740,6 +709,9 @@ def build_parser() -> argparse.ArgumentParser:
     _scheduler_option(p)
     p.set_defaults(run=_cmd_report)
 
+
+def _add_bench(sub: Any) -> None:
+    """The ``bench`` subcommand's options."""
     p = sub.add_parser("bench", help="simulator speed and command start-up against baselines")
     p.add_argument("--quick", action="store_true", help="fewer steps (about a minute)")
     p.add_argument("--json", action="store_true", help="print a JSON list of rows")
@@ -751,6 +723,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a simulator case to measure (repeatable): " + ", ".join(CASES))
     p.set_defaults(run=_cmd_bench)
 
+
+def _add_locus(sub: Any) -> None:
+    """The ``locus`` subcommand's options."""
     p = sub.add_parser("locus", help="two-UAV eigenvalues along a parameter (V, k, w_c, V2, "
                        "eta_max)")
     p.add_argument("parameter", choices=["V", "k", "w_c", "V2", "eta_max"])
@@ -767,6 +742,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE", help="write the locus figure (.png, .svg ...)")
     p.set_defaults(run=_cmd_locus)
 
+
+def _add_safety(sub: Any) -> None:
+    """The ``safety`` subcommand's options."""
     from swarmstab.stability.reachability import ACCURACIES, DEFAULT_GRID, MODES
 
     p = sub.add_parser("safety", help="the pairwise unsafe set by Hamilton-Jacobi reachability: "
@@ -792,10 +770,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(run=_cmd_safety)
 
+
+def _add_errata(sub: Any) -> None:
+    """The ``errata`` subcommand's options."""
     p = sub.add_parser("errata", help="the paper's printed equations against the derivation")
     p.add_argument("--json", action="store_true", help="print a JSON list")
     p.add_argument("--latex", action="store_true", help="keep the expressions as LaTeX")
     p.set_defaults(run=_cmd_errata)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``swarmstab`` command: one builder per subcommand."""
+    parser = _Parser(prog="swarmstab", description=DESCRIPTION,
+                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                     epilog="Run 'swarmstab COMMAND --help' for the options of a command.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
+                                metavar="COMMAND")
+    for add in (
+        _add_derive, _add_eigen, _add_simulate, _add_validate, _add_reproduce, _add_report,
+        _add_bench, _add_locus, _add_safety, _add_errata):
+        add(sub)
     return parser
 
 

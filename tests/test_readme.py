@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from swarmstab.stability.checks import RANGES
-from swarmstab.stability.describe import METRICS
+from swarmstab.support.checks import RANGES
+from swarmstab.support.describe import METRICS
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 pytestmark = pytest.mark.skipif(not README.is_file(), reason="README.md is not beside tests/ "

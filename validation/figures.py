@@ -10,17 +10,11 @@ from scipy.linalg import expm
 
 from swarmstab.stability import compiled
 from swarmstab.stability.linear import STATE_NAMES, eigen_locus
-from swarmstab.stability.outputs import write_atomic
-from swarmstab.stability.plotting import (
-    plot_census,
-    plot_convergence,
-    plot_loci,
-    plot_overlay,
-    plot_pole_map,
-    plot_radius,
-)
+from swarmstab.stability.plotting import plot_loci, plot_overlay, plot_pole_map
+from swarmstab.support.outputs import write_atomic
 from swarmstab.validation import eigen_fit
 from swarmstab.validation.pair import pair_relative_trajectory
+from swarmstab.validation.plots import plot_census, plot_convergence, plot_radius
 
 
 def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) -> list[Path]:

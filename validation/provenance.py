@@ -21,7 +21,8 @@ SOURCES = ("derivations", "stability", "validation")
 NOT_NUMERIC = {"cli.py", "plotting.py", "progress.py", "bench.py", "bench_cases.py",
                "baseline.py", "figures.py", "reproduce_figures.py", "summary.py", "store.py",
                "describe.py", "outputs.py", "plaintext.py", "__init__.py", "runner.py",
-               "provenance.py", "cluster.py", "journal.py", "readings_text.py"}
+               "provenance.py", "cluster.py", "journal.py", "readings_text.py",
+               "plots.py", "registry.py"}
 
 
 @functools.lru_cache(maxsize=1)

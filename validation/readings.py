@@ -326,7 +326,6 @@ def audit_rows(budget: int, quick: bool, factors: Sequence[str] | None = None, *
                       scheduler=scheduler, out=out)]
 
 
-audit_rows.runs_own_sweep = True  # type: ignore[attr-defined]
 
 
 def _unknown(name: str) -> Factor:

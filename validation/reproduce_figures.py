@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from swarmstab.stability.outputs import write_atomic
 from swarmstab.stability.plotting import plot_lines, plot_simulation
 from swarmstab.stability.simulate import simulate
+from swarmstab.support.outputs import write_atomic
 from swarmstab.validation.reproduce import trajectory_cases
 
 

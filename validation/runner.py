@@ -39,8 +39,8 @@ from pathlib import Path
 from typing import Any
 
 from swarmstab.derivations.errors import InputError
-from swarmstab.stability.outputs import json_ready, write_atomic
-from swarmstab.stability.progress import Progress
+from swarmstab.support.outputs import json_ready, write_atomic
+from swarmstab.support.progress import Progress
 from swarmstab.validation.journal import Journal, Row
 from swarmstab.validation.provenance import task_hash
 

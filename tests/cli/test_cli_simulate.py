@@ -88,8 +88,7 @@ def test_bench_quick_json(capsys):
 
 @pytest.mark.slow
 def test_bench_startup_row():
-    from swarmstab.stability.bench import startup_rows
+    from swarmstab.stability.bench import STARTUP_CALLS, startup_rows
 
-    (row,) = startup_rows(quick=True, commands=(("eigen", "--speed", "20", "--gain", "1"),),
-                          simulate=False)
+    (row,) = startup_rows(quick=True, calls=STARTUP_CALLS[:1], simulate=False)
     assert row.unit == "s" and row.value > 0 and row.baseline_value > 0

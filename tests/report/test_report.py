@@ -79,7 +79,7 @@ def test_check_flags_stray_figures_and_wrong_kind(built, tmp_path):
 
 
 def test_damaged_results_cache_is_recomputed(tmp_path, monkeypatch, capsys):
-    from swarmstab.report import cache
+    from swarmstab.validation import store as cache
 
     good = cache.committed_dir() / "nuav-quick.json"
     (tmp_path / "nuav-quick.json").write_text(good.read_text()[:50])

@@ -92,7 +92,11 @@ def test_validate_cli(tmp_path, capsys):
 
 @pytest.mark.parametrize(("argv", "needle"), [
     (["validate", "nuav", "--jobs", "0"], "--jobs must be within [1, 512], got 0"),
-    (["validate", "eigen", "--n", "3"], "apply to 'validate radius', 'orbits' and 'basins' only"),
+    (["validate", "eigen", "--n", "3"],
+     "--n does not apply to 'validate eigen' (only to radius, orbits, basins)"),
+    (["validate", "basins", "--seed", "3"],
+     "--seed does not apply to 'validate basins' (only to radius, orbits)"),
+    (["validate", "all", "--grid", "9"], "apply to one experiment, not to 'validate all'"),
     (["validate", "radius", "--n", "1"], "--n must be within [2, 1000], got 1"),
     (["validate", "radius", "--speed", "-3"], "speed must be within [0.001, 10000] m/s, got -3"),
 ])

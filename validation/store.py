@@ -1,9 +1,12 @@
-"""Cached experiment results with provenance.
+"""The results store: every experiment's rows with their provenance, owned by validation.
 
-Each file ``report/results/<name>-<size>.json`` holds the rows of one experiment and its
-provenance: the experiment, its size, the task keys (parameters and seeds) and the code
-version, a hash of every source and data file the numbers depend on. A file whose provenance
-does not match the current code is stale and is recomputed.
+Each file ``validation/results/<name>-<size>.json`` holds the rows of one experiment of the
+registry (:mod:`swarmstab.validation.registry`) at one of the report's sizes (``quick`` for the
+report's ``--quick``, ``report`` for the full Monte Carlo) and its provenance: the experiment,
+its size, the task keys (parameters and seeds), their hashes and the code version, a hash of
+every source and data file the numbers depend on. A file whose provenance does not match the
+current code is stale and is recomputed. Readers (the report's sections, ``swarmstab errata``)
+ask for rows here; nothing else writes them.
 """
 
 from __future__ import annotations
@@ -13,64 +16,22 @@ import os
 import sys
 from pathlib import Path
 
-from swarmstab.stability.outputs import write_atomic
-from swarmstab.validation import (
-    basins,
-    census,
-    eigen_fit,
-    nuav,
-    orbits,
-    radius,
-    readings,
-    reproduce,
-    safety,
-)
+from swarmstab.support.outputs import write_atomic
+from swarmstab.validation import registry
 from swarmstab.validation.provenance import code_version
 from swarmstab.validation.runner import Row, Task, run_tasks
 
 ROOT = Path(__file__).resolve().parent.parent
+#: The store's file suffix of each report size, and the registry size it runs.
+SIZES = {"quick": "report-quick", "report": "report"}
 
 
 def experiment_tasks(name: str, quick: bool) -> list[Task]:
-    """The tasks of a report experiment at the report's sizes.
-
-    The full report carries the full Monte Carlo: every validation experiment and every
-    reproduction at the sizes of ``swarmstab validate`` / ``swarmstab reproduce`` (20 seeds per
-    cell, all 33 Table 1 and all 10 Table 2 cells). ``--quick`` keeps a subset of each, sized to
-    build in under a minute; its report says which (:func:`describe_sizes`).
-    """
-    if name == "eigen":
-        tasks = eigen_fit.tasks(quick=quick)
-        return [t for t in tasks if t.kwargs["epsilon"] != 3e-2] if quick else tasks
-    if name == "radius":
-        tasks = radius.tasks(quick=quick)
-        return [t for t in tasks if t.kwargs["dims"] == 2 and t.kwargs["n_uavs"] <= 3] \
-            if quick else tasks
-    if name == "census":
-        return [Task(t.key + ",report-quick", t.fn, {**t.kwargs, "seeds": 6, "horizon": 300.0})
-                for t in census.tasks(quick=True) if t.kwargs["n_uavs"] == 3] if quick \
-            else census.tasks(quick=False)
-    if name == "nuav":
-        return nuav.tasks(quick=quick)
-    if name == "orbits":
-        return orbits.tasks(quick=quick)
-    if name == "neutral":
-        return orbits.neutral_tasks(quick=quick)
-    if name == "basins":
-        return basins.tasks(quick=quick, slices=("headings",) if quick else basins.SLICES)
-    if name == "safety":
-        return safety.tasks(quick=quick)
-    if name == "readings":
-        kwargs = {"budget": readings.BUDGET, "quick": False, "factors": None} if not quick \
-            else {"budget": 10, "quick": True, "factors": list(readings.QUICK_REPORT_FACTORS)}
-        return [Task("audit", readings.audit_rows, kwargs)]
-    if not quick:
-        return reproduce.tasks(name, quick=False)
-    tasks = reproduce.tasks(name, quick=True, seeds=2)
-    keep = {"table1": lambda k: k.get("z_offset") == 25.0,
-            "table2": lambda k: k.get("sigma") == 0.0,
-            "sensor-range": lambda k: k.get("rho") == 600.0}.get(name, lambda k: True)
-    return [t for t in tasks if keep(t.kwargs)]
+    """The tasks of experiment ``name`` at the report's sizes (the registry's ``report`` and
+    ``report-quick``): the full report carries the full Monte Carlo; ``--quick`` keeps a subset
+    of each, sized to build in a few minutes, and its report says which
+    (:func:`describe_sizes`)."""
+    return registry.get(name).tasks("report-quick" if quick else "report")
 
 
 def describe_sizes(name: str, rows: list[Row]) -> str:
@@ -83,11 +44,11 @@ def describe_sizes(name: str, rows: list[Row]) -> str:
 def in_checkout() -> bool:
     """Whether the package runs from a source checkout (``pyproject.toml`` beside the
     folders), where the committed caches live and are rewritten."""
-    return (ROOT / "pyproject.toml").is_file() and (ROOT / "report" / "cache.py").is_file()
+    return (ROOT / "pyproject.toml").is_file() and (ROOT / "validation" / "store.py").is_file()
 
 
 def committed_dir() -> Path:
-    """The results shipped with the code (``report/results``, package data)."""
+    """The results shipped with the code (``validation/results``, package data)."""
     return Path(__file__).resolve().parent / "results"
 
 
@@ -123,7 +84,7 @@ def _read(path: Path) -> dict | None:
             raise ValueError("no rows")
         return stored
     except (OSError, UnicodeDecodeError, ValueError) as exc:
-        print(f"report: results cache {path} is damaged ({type(exc).__name__}); recomputing",
+        print(f"results store: {path} is damaged ({type(exc).__name__}); recomputing",
               file=sys.stderr)
         return None
 
@@ -165,7 +126,7 @@ def load_or_compute(name: str, quick: bool, jobs: int = 1,
         reason = "code changed" if old.get("code_version") != provenance["code_version"] \
             else "tasks changed"
     print(f"report: {name}: recomputing {len(tasks)} tasks ({reason})", file=sys.stderr)
-    if len(tasks) == 1 and getattr(tasks[0].fn, "runs_own_sweep", False):
+    if registry.get(name).runs_own_sweep:
         # an experiment that runs its own sweep: it gets the pool and a journal to resume from
         rows = tasks[0].fn(**tasks[0].kwargs, jobs=jobs, scheduler=scheduler,
                            out=journal_dir(name, quick))
