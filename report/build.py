@@ -261,8 +261,8 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
 
 def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
-    from swarmstab.stability.linear import eigen_locus
     from swarmstab.stability.plotting import plot_loci
+    from swarmstab.validation.figures import eigen_loci
     from swarmstab.validation.plots import plot_census, plot_convergence
 
     fig_dir.mkdir(parents=True, exist_ok=True)
@@ -271,9 +271,7 @@ def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
     write_atomic(p, lambda t: plot_convergence(t, res["eigen"]))
     made.append((p, "Figure 6.1. Eigenvalue error against the perturbation epsilon and the "
                  "step dt."))
-    loci = {"k": eigen_locus("k", np.linspace(0.2, 3.0, 8)),
-            "V2": eigen_locus("V2", np.linspace(5.0, 60.0, 12)),
-            "eta_max": eigen_locus("eta_max", np.linspace(0.2, 3.0, 8))}
+    loci = eigen_loci()
     p = fig_dir / "eigen_loci.svg"
     write_atomic(p, lambda t: plot_loci(t, loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad,"
                                         " w_c = 1"))
@@ -593,9 +591,21 @@ def _tally(verdicts: list[dict], prefix: str) -> str:
 
 def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
     """Section 9: the readings audit (:mod:`swarmstab.validation.readings`)."""
+    return [*_audit_design(doc, fig_dir), *_audit_comparison(doc), *_audit_verdicts(doc)]
+
+
+#: The audit's scores as row keys and as table headers.
+_AUDIT_KEYS = ("agreement", "table1_agree", "table2_agree", "table2_agree_between",
+               "claims_hold", "showcase_agree", "d_min_within")
+_AUDIT_HEADS = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_min between)",
+                "claims", "showcase", "D_min within (m)")
+
+
+def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
+    """The audit's factors, its design and the effects (Tables 9.1-9.3, Figure 9.1)."""
     from swarmstab.validation.plots import plot_factor_effects
 
-    d, nominal, best = doc["design"], doc["nominal"], doc["best"]
+    d = doc["design"]
     n_table1 = sum(1 for v in doc["verdicts"] if v["item"].startswith("table1"))
     extras = ", ".join(d["one_at_a_time"]) or "none"
     clear = "main effects are clear of two-factor interactions" if d["resolution"] == "IV" \
@@ -603,10 +613,7 @@ def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
     units = {s["score"]: s["unit"] for s in doc["scores"]}
     path = fig_dir / "readings_effects.svg"
     write_atomic(path, functools.partial(plot_factor_effects, factors=doc["factors"]))
-    keys = ("agreement", "table1_agree", "table2_agree", "table2_agree_between", "claims_hold",
-            "showcase_agree", "d_min_within")
-    heads = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_min between)",
-             "claims", "showcase", "D_min within (m)")
+    keys, heads = _AUDIT_KEYS, _AUDIT_HEADS
 
     out: list[Block] = [
         Heading(2, "9. What it takes to reproduce section 5"),
@@ -641,6 +648,14 @@ def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
                                for r in doc["refinement"]),
                          caption="Table 9.3. The full factorial around today's readings: main "
                          "effects and two-factor interactions."))
+    return out
+
+
+def _audit_comparison(doc: dict) -> list[Block]:
+    """Today's readings against the best configuration found (Tables 9.4-9.8)."""
+    nominal, best = doc["nominal"], doc["best"]
+    keys, heads = _AUDIT_KEYS, _AUDIT_HEADS
+    out: list[Block] = []
     out.append(Table(
         ("configuration", "changes from today's readings", *heads[:6], "D_min within (m)"),
         tuple((name, ", ".join(r["changes"]) or "none",
@@ -676,6 +691,12 @@ def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
                      tuple((a["case"], a["expected"], a["ours"], b["ours"])
                            for a, b in zip(nd["showcase"], bd["showcase"], strict=True)),
                      caption="Table 9.8. The showcase encounters."))
+    return out
+
+
+def _audit_verdicts(doc: dict) -> list[Block]:
+    """The verdict on each item of section 5 (Table 9.9)."""
+    out: list[Block] = []
     verdicts = doc["verdicts"]
     out.append(Para(
         f"Verdicts. Table 1: {_tally(verdicts, 'table1')}. Table 2 (the paper's D_min): "

@@ -16,12 +16,29 @@ from swarmstab.validation import eigen_fit
 from swarmstab.validation.pair import pair_relative_trajectory
 from swarmstab.validation.plots import plot_census, plot_convergence, plot_radius
 
+#: The parameter grids of the eigenvalue loci (low, high, points): the one definition, read by
+#: ``validate eigen``'s figures and the report's.
+LOCUS_GRIDS = {"k": (0.2, 3.0, 15), "V2": (5.0, 60.0, 23), "eta_max": (0.2, 3.0, 15)}
+
+
+def eigen_loci(V: float = 20.0, k: float = 1.0) -> dict[str, list]:
+    """The two-UAV eigenvalue loci along k, V2 and eta_max (:data:`LOCUS_GRIDS`) at (V, k)."""
+    return {name: eigen_locus(name, np.linspace(lo, hi, n), V=V,
+                              **({} if name == "k" else {"k": k}))
+            for name, (lo, hi, n) in LOCUS_GRIDS.items()}
+
+
+def _figure_dir(out: Path) -> Path:
+    fig_dir = out / "figures"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    return fig_dir
+
 
 def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) -> list[Path]:
-    """Convergence plot, linear/nonlinear overlay, pole map and loci."""
-    out.mkdir(parents=True, exist_ok=True)
+    """Under ``out/figures``: convergence plot, linear/nonlinear overlay, pole map and loci."""
+    fig_dir = _figure_dir(out)
     paths = []
-    p = out / "eigen_convergence.png"
+    p = fig_dir / "eigen_convergence.png"
     write_atomic(p, lambda tmp: plot_convergence(tmp, rows))
     paths.append(p)
     x_eq = compiled.equilibrium_point()(V, k)
@@ -31,43 +48,41 @@ def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) 
     t, rel = pair_relative_trajectory(x0, V, k, 0.05, 200.0, 1.0)
     J = compiled.relative_jacobian()(x_eq, (V, V, k, k))
     lin = np.array([expm(J * s) @ (x0 - x_eq) for s in t])
-    p = out / "eigen_overlay.png"
+    p = fig_dir / "eigen_overlay.png"
     write_atomic(p, lambda tmp: plot_overlay(tmp, t, rel - x_eq, lin, STATE_NAMES))
     paths.append(p)
     fitted = np.array([complex(*e) for e in rows[0]["fitted"]]) if rows else np.zeros(0)
-    p = out / "eigen_poles.png"
+    p = fig_dir / "eigen_poles.png"
     write_atomic(p, lambda tmp: plot_pole_map(tmp, {
         "derived": compiled.closed_form_eigenvalues()(V, k), "fitted (simulation)": fitted},
         title=f"two-UAV poles, V={V:g}, k={k:g}"))
     paths.append(p)
-    loci = {
-        "k": eigen_locus("k", np.linspace(0.2, 3.0, 15), V=V),
-        "V2": eigen_locus("V2", np.linspace(5.0, 60.0, 23), V=V, k=k),
-        "eta_max": eigen_locus("eta_max", np.linspace(0.2, 3.0, 15), V=V, k=k),
-    }
-    p = out / "eigen_loci.png"
+    loci = eigen_loci(V, k)
+    p = fig_dir / "eigen_loci.png"
     write_atomic(p, lambda tmp: plot_loci(tmp, loci))
     paths.append(p)
     return paths
 
 
-def experiment_figures(name: str, rows: list[dict], out: Path) -> list[Path]:
-    """The figures of one experiment under ``out/figures``."""
-    fig_dir = out / "figures"
-    fig_dir.mkdir(parents=True, exist_ok=True)
-    if name == "eigen":
-        return eigen_figures(rows, fig_dir)
-    p = fig_dir / f"{name}.png"
-    if name == "radius":
-        write_atomic(p, lambda tmp: plot_radius(tmp, rows))
-    elif name == "census":
-        write_atomic(p, lambda tmp: plot_census(tmp, rows))
-    elif name == "nuav":
-        spectra = {f"n={r['n']}": np.array([complex(*e) for e in r["eigenvalues"]])
-                   for r in rows}
-        write_atomic(p, lambda tmp: plot_pole_map(tmp, spectra, "n-UAV rotating-frame spectrum"))
-    else:
-        return []
+def radius_figures(rows: list[dict], out: Path) -> list[Path]:
+    """``out/figures/radius.png``: measured radius against the derived and the paper's."""
+    p = _figure_dir(out) / "radius.png"
+    write_atomic(p, lambda tmp: plot_radius(tmp, rows))
+    return [p]
+
+
+def census_figures(rows: list[dict], out: Path) -> list[Path]:
+    """``out/figures/census.png``: outcome fractions with their intervals."""
+    p = _figure_dir(out) / "census.png"
+    write_atomic(p, lambda tmp: plot_census(tmp, rows))
+    return [p]
+
+
+def nuav_figures(rows: list[dict], out: Path) -> list[Path]:
+    """``out/figures/nuav.png``: the n-UAV rotating-frame spectra."""
+    p = _figure_dir(out) / "nuav.png"
+    spectra = {f"n={r['n']}": np.array([complex(*e) for e in r["eigenvalues"]]) for r in rows}
+    write_atomic(p, lambda tmp: plot_pole_map(tmp, spectra, "n-UAV rotating-frame spectrum"))
     return [p]
 
 
@@ -76,8 +91,7 @@ def basin_figures(blocks: list[dict], out: Path) -> list[Path]:
     from swarmstab.stability.plotting import plot_basin
     from swarmstab.validation import basins
 
-    fig_dir = out / "figures"
-    fig_dir.mkdir(parents=True, exist_ok=True)
+    fig_dir = _figure_dir(out)
     paths = []
     for s in dict.fromkeys(b["slice"] for b in blocks):
         img = basins.image(blocks, s)

@@ -159,11 +159,11 @@ def _eigen_text(rows: Rows) -> str:
     return text
 
 
-def _figures(name: str) -> Callable[[Rows, Path], list[Path]]:
+def _figures(function: str) -> Callable[[Rows, Path], list[Path]]:
+    """The figure function ``function`` of :mod:`swarmstab.validation.figures`, imported when
+    drawn."""
     def draw(rows: Rows, out: Path) -> list[Path]:
-        from swarmstab.validation.figures import experiment_figures
-
-        return experiment_figures(name, rows, out)
+        return getattr(_module("figures"), function)(rows, out)
     return draw
 
 
@@ -220,12 +220,6 @@ def _basin_summary(rows: Rows) -> Rows:
     return _module("basins").summarise(rows)
 
 
-def _basin_figures(blocks: Rows, out: Path) -> list[Path]:  # the images, from the blocks
-    from swarmstab.validation.figures import basin_figures
-
-    return basin_figures(blocks, out)
-
-
 def _safety_tasks(size: str) -> list[Any]:
     return _module("safety").tasks(quick=_quick(size))
 
@@ -276,19 +270,20 @@ def _entries() -> dict[str, Experiment]:
     table = [
         Experiment("eigen", "validate", "eigen_fit", "two-UAV eigenvalues fitted to simulation",
                    _eigen_tasks, summarise_rows=_eigen_summary, make_files=_eigen_files,
-                   draw=_figures("eigen"), columns=_columns("eigen_fit"), render=_eigen_text),
+                   draw=_figures("eigen_figures"), columns=_columns("eigen_fit"),
+                   render=_eigen_text),
         Experiment("radius", "validate", "radius", "steady circle radius against (61)",
-                   _radius_tasks, options=one_case, draw=_figures("radius"),
+                   _radius_tasks, options=one_case, draw=_figures("radius_figures"),
                    columns=_columns("radius")),
         Experiment("census", "validate", "census", "where random starts end, by outcome",
-                   _census_tasks, draw=_figures("census"), columns=_columns("census")),
+                   _census_tasks, draw=_figures("census_figures"), columns=_columns("census")),
         Experiment("nuav", "validate", "nuav", "n-UAV rotating-frame spectra", _nuav_tasks,
-                   draw=_figures("nuav"), columns=_columns("nuav")),
+                   draw=_figures("nuav_figures"), columns=_columns("nuav")),
         Experiment("orbits", "validate", "orbits", "periodic orbits and their multipliers",
                    _orbit_tasks, options=one_case, columns=_columns("orbits")),
         Experiment("basins", "validate", "basins", "basins of attraction on two slices",
                    _basin_tasks, in_all=False, options=("n", "speed", "gain", "grid", "slice"),
-                   summarise_rows=_basin_summary, draw=_basin_figures,
+                   summarise_rows=_basin_summary, draw=_figures("basin_figures"),
                    columns=_columns("basins")),
         Experiment("safety", "validate", "safety", "certified separation: unsafe sets, the "
                    "filter in simulation", _safety_tasks, columns=_columns("safety")),
