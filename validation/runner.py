@@ -3,9 +3,11 @@ Dask cluster.
 
 Each task's rows are committed to ``DIR/<experiment>.jsonl`` as one record the moment the task
 finishes (:mod:`swarmstab.validation.journal`), keyed by a hash of the task's full parameters
-and the code version (:func:`swarmstab.validation.provenance.task_hash`); an interrupted run
-resumes from the records already written, and a record written under other parameters is never
-taken for a current task. At the end the rows are also written as ``<experiment>.csv`` and
+and the code version (:func:`swarmstab.validation.provenance.task_hash`) and by the simulator
+backend (``--backend``); each record carries a checksum of its rows. An interrupted run
+resumes from the whole records already written; a record written under other parameters or
+another backend is never taken for a current task, and a damaged one is reported and its task
+run again. At the end the rows are also written as ``<experiment>.csv`` and
 ``<experiment>.json`` (atomically), in task order.
 
 Where the tasks run (:func:`scheduler_address`): the local process pool (``jobs`` workers; the
@@ -41,7 +43,7 @@ from typing import Any
 from swarmstab.derivations.errors import InputError
 from swarmstab.support.outputs import json_ready, write_atomic
 from swarmstab.support.progress import Progress
-from swarmstab.validation.journal import Journal, Row
+from swarmstab.validation.journal import Journal, Row, journal_key
 from swarmstab.validation.provenance import task_hash
 
 #: Environment variable naming the Dask scheduler (``tcp://host:port`` or ``local``).
@@ -223,7 +225,10 @@ def run_tasks(name: str, tasks: Sequence[Task], out: Path | None, jobs: int = 1,
     ``scheduler`` (or ``$SWARMSTAB_SCHEDULER``) sends the tasks to a Dask cluster; ``client``
     is an open ``distributed.Client`` to use instead.
     """
-    hashes = [t.hash(name) for t in tasks]
+    from swarmstab.stability.backends import resolve_backend
+
+    backend = resolve_backend("auto")  # the CLI's --backend, exported to $SWARMSTAB_BACKEND
+    hashes = [journal_key(t.hash(name), backend) for t in tasks]
     if len(set(hashes)) != len(hashes):
         raise InputError(f"{name}: two tasks have the same parameters")
     journal = Journal(out / f"{name}.jsonl", name) if out is not None else None

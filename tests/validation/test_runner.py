@@ -54,7 +54,7 @@ def test_a_key_covers_every_parameter(tmp_path, capsys):
     full = run_tasks("radius", [Task("n=2", _square, {"x": 3, "scale": 10})], tmp_path,
                      progress=False)
     assert quick[0]["y"] == 9 and full[0]["y"] == 90
-    assert "from other parameters or code ignored" in capsys.readouterr().err
+    assert "from other parameters, code or backend ignored" in capsys.readouterr().err
     # and a changed seed count of the same label likewise
     assert Task("a", _square, {"x": 1}).hash("e") != Task("a", _square, {"x": 1.0 + 1e-16 + 1}
                                                           ).hash("e")
@@ -94,9 +94,98 @@ def test_a_directory_in_place_of_the_journal(tmp_path):
 
 def test_journal_reads_only_its_experiment(tmp_path):
     j = Journal(tmp_path / "a.jsonl", "a")
-    j.append("t", "h1", [{"v": 1}])
+    j.append("t", "h1", [{"key": "t", "v": 1}])
     assert Journal(tmp_path / "a.jsonl", "b").read({"h1"}).foreign == 1
-    assert Journal(tmp_path / "a.jsonl", "a").read({"h1"}).done == {"h1": [{"v": 1}]}
+    assert Journal(tmp_path / "a.jsonl", "a").read({"h1"}).done == {"h1": [{"key": "t", "v": 1}]}
+
+
+def _records(path):
+    """The journal's records that parse (the damaged line of a test is left out)."""
+    out = []
+    for ln in path.read_bytes().split(b"\n"):
+        try:
+            out.append(json.loads(ln))
+        except (ValueError, RecursionError):
+            continue
+    return out
+
+
+def _rewrite(path, records):
+    path.write_text("".join(json.dumps(r) + "\n" for r in records))
+
+
+def _demo(tmp_path):
+    tasks = [Task(f"x={i}", _square, {"x": i}) for i in range(4)]
+    rows = run_tasks("demo", tasks, tmp_path, progress=False)
+    return tasks, rows, tmp_path / "demo.jsonl"
+
+
+@pytest.mark.parametrize("damage", [
+    "empty rows", "empty row", "missing key", "nan", "flipped value", "deep nesting",
+    "old format"])
+def test_a_damaged_record_is_reported_and_recomputed(tmp_path, capsys, damage):
+    """A record whose rows are not whole is never kept: its task runs again and the final rows
+    are the undamaged ones."""
+    tasks, rows, path = _demo(tmp_path)
+    records = _records(path)
+    r = records[1]
+    if damage == "empty rows":
+        r["rows"] = []
+    elif damage == "empty row":
+        r["rows"] = [{}]
+    elif damage == "missing key":  # checksum recomputed: the shape alone shows it
+        del r["rows"][0]["y"]
+        from swarmstab.validation.journal import rows_checksum
+        r["sha256"] = rows_checksum(r["rows"])
+    elif damage == "flipped value":  # valid JSON, changed content
+        r["rows"][0]["y"] = -1
+    elif damage == "old format":
+        r["journal"] = 1
+    if damage == "nan":
+        text = json.dumps(r).replace('"y": 1', '"y": NaN')
+        assert "NaN" in text
+    elif damage == "deep nesting":
+        text = "[" * 100_000 + "]" * 100_000
+    else:
+        text = json.dumps(r)
+    lines = [json.dumps(x) for x in records]
+    lines[1] = text
+    path.write_text("\n".join(lines) + "\n")
+    again = run_tasks("demo", tasks, tmp_path, progress=False)
+    assert again == rows
+    err = capsys.readouterr().err
+    assert ("damaged line(s) skipped" in err) or ("ignored" in err and damage == "old format")
+    kept = [x for x in _records(path) if x.get("journal") == 2 and x["rows"]]
+    assert len(kept) >= len(records)  # the task ran again and was journaled
+
+
+def test_the_backend_is_part_of_the_journal_key(tmp_path, monkeypatch, capsys):
+    """Rows of one backend are never reused for the other: a sweep into the same --out with
+    another backend runs every task again."""
+    from swarmstab.stability.backends import ENV
+
+    calls = []
+    square = _square
+
+    def counting(x):
+        calls.append(x)
+        return square(x)
+
+    monkeypatch.setattr(sys.modules[__name__], "_square", counting)
+    tasks = [Task(f"x={i}", _square_by_name, {"x": i}) for i in range(3)]
+    monkeypatch.setenv(ENV, "numpy")
+    run_tasks("demo", tasks, tmp_path, progress=False)
+    run_tasks("demo", tasks, tmp_path, progress=False)  # resumed: nothing runs
+    assert len(calls) == 3
+    monkeypatch.setenv(ENV, "compiled")
+    run_tasks("demo", tasks, tmp_path, progress=False)
+    assert len(calls) == 6
+    assert {r["hash"].rsplit(":", 1)[1] for r in _records(tmp_path / "demo.jsonl")} == \
+        {"numpy", "compiled"}
+
+
+def _square_by_name(x):
+    return sys.modules[__name__]._square(x)
 
 
 def test_non_finite_values_are_journaled_as_null(tmp_path):
