@@ -1,8 +1,10 @@
 """The ``swarmstab`` command line: the composition root of the project.
 
-Subcommands import what they need lazily, so ``swarmstab --help`` is instant. Bad input gets
-one error line on stderr and exit status 2, a failed internal check one line and status 3,
-never a traceback; a closed output pipe (``swarmstab errata | head``) ends quietly.
+Subcommands import what they need lazily. Every failure is one line on stderr and an exit
+status, never a traceback: bad input 2, a failed internal check 3, worker processes lost to
+the system (as to the out-of-memory killer) 71, a failure of the machine's files (a full disk,
+a name too long, a directory where a file is due) 74, an interrupt (Ctrl-C, SIGTERM) 130; a
+closed output pipe (``swarmstab errata | head``) ends quietly. 70 is left for bugs.
 """
 
 from __future__ import annotations
@@ -18,10 +20,14 @@ from pathlib import Path
 from typing import Any
 
 from swarmstab.derivations.errors import CheckFailedError, InputError
+from swarmstab.support.failures import WorkersLostError
 
 EXIT_USAGE = 2
 EXIT_CHECK = 3
 EXIT_INTERNAL = 70
+EXIT_OSERR = 71  # sysexits EX_OSERR: the system took the worker processes away
+EXIT_IOERR = 74  # sysexits EX_IOERR: a file could not be written or read (disk full, ...)
+EXIT_INTERRUPT = 130
 EXIT_PIPE = 141
 
 DESCRIPTION = """\
@@ -802,6 +808,20 @@ def _quiet_stdout() -> None:
         pass
 
 
+def _say(line: str) -> None:
+    """One line on stderr; where stderr is closed, nowhere (never into stdout or --json)."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        print(line, file=sys.stderr)
+        sys.stderr.flush()
+
+
+def _os_error_text(exc: OSError) -> str:
+    """An OSError as the line the user reads: what failed, and the path or paths it names."""
+    what = exc.strerror or " ".join(str(exc).split())[:200] or type(exc).__name__
+    paths = [p for p in (exc.filename, exc.filename2) if p is not None]
+    return what + (f": {' -> '.join(repr(os.fsdecode(p)) for p in paths)}" if paths else "")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``swarmstab`` console script."""
     parser = build_parser()
@@ -825,10 +845,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_PIPE
     except KeyboardInterrupt as exc:
         detail = str(exc)
-        print(f"{name}: interrupted" + (f" ({detail})" if detail else ""), file=sys.stderr)
-        return 130
+        _say(f"{name}: interrupted" + (f" ({detail})" if detail else ""))
+        return EXIT_INTERRUPT
+    except WorkersLostError as exc:
+        _say(f"{name}: error: {exc}")
+        return EXIT_OSERR
+    except OSError as exc:  # the machine's files: disk full, name too long, wrong kind of path
+        _say(f"{name}: error: {_os_error_text(exc)}")
+        return EXIT_IOERR
     except MemoryError:
-        print(f"{name}: error: out of memory (see SWARMSTAB_MEMORY_LIMIT)", file=sys.stderr)
+        _say(f"{name}: error: out of memory (see SWARMSTAB_MEMORY_LIMIT)")
         return EXIT_USAGE
     except Exception as exc:  # the one place a bug meets the user: one line, exit 70
         text = " ".join(str(exc).split())[:300]

@@ -41,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from swarmstab.derivations.errors import InputError
+from swarmstab.support.failures import WorkersLostError
 from swarmstab.support.outputs import json_ready, write_atomic
 from swarmstab.support.progress import Progress
 from swarmstab.validation.journal import Journal, Row, journal_key
@@ -164,7 +165,11 @@ def _run_local(todo: list[tuple[str, Task]], jobs: int,
                     except BrokenProcessPool:
                         tries[h] += 1
                         if tries[h] > RETRIES:
-                            raise
+                            raise WorkersLostError(
+                                f"the worker processes died {tries[h]} times while running "
+                                f"task {remaining[h].key!r} (killed by the system: most likely "
+                                f"out of memory; try fewer --jobs or a smaller run; the "
+                                f"finished tasks are journaled)") from None
                         continue
                     record(h, remaining.pop(h), rows)
         except BaseException:

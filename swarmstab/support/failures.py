@@ -1,0 +1,12 @@
+"""Failures of the machine rather than of the input or the code, each with its own exit status
+in the CLI (:mod:`swarmstab.cli`)."""
+
+from __future__ import annotations
+
+
+class WorkersLostError(RuntimeError):
+    """The worker processes of a sweep kept dying (killed by the system, most often the
+    out-of-memory killer): not a bug of the task, and not bad input."""
+
+
+__all__ = ["WorkersLostError"]

@@ -1,0 +1,81 @@
+"""Failures of the machine get their own exit status and one line, never exit 70."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from swarmstab import cli
+from swarmstab.support.failures import WorkersLostError
+from swarmstab.validation.runner import Task, run_tasks
+
+
+def _swarmstab(*argv: str, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "swarmstab.cli", *argv], capture_output=True,
+                          text=True, check=False, **kw)
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="no /dev/full")
+@pytest.mark.parametrize("argv", [("errata",), ("eigen", "--speed", "20", "--gain", "1"),
+                                  ("eigen", "--speed", "20", "--gain", "1", "--json")])
+def test_a_full_disk_on_stdout_is_an_io_error(argv):
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", *argv], stdout=full,
+                              stderr=subprocess.PIPE, text=True, check=False)
+    assert proc.returncode == cli.EXIT_IOERR
+    assert proc.stderr.strip().splitlines() == [
+        f"swarmstab {argv[0]}: error: No space left on device"]
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="no /dev/full")
+def test_with_stderr_closed_nothing_lands_in_stdout():
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", "eigen", "--speed", "20",
+                               "--gain", "1", "--json"], stdout=full, stderr=subprocess.DEVNULL,
+                              check=False)
+    assert proc.returncode == cli.EXIT_IOERR
+    proc = subprocess.run([sys.executable, "-m", "swarmstab.cli", "eigen", "--speed", "-1",
+                           "--gain", "1", "--json"], capture_output=True, text=True,
+                          check=False, stdin=subprocess.DEVNULL,
+                          preexec_fn=lambda: os.close(2))
+    assert proc.returncode == cli.EXIT_USAGE and proc.stdout == ""
+
+
+def test_a_name_too_long_for_the_file_system_is_an_io_error(tmp_path):
+    plot = tmp_path / ("p" * 300 + ".png")
+    proc = _swarmstab("simulate", "gca-2d-head-on", "--set", "horizon=1", "--quiet",
+                      "--backend", "numpy", "--plot", str(plot))
+    assert proc.returncode == cli.EXIT_IOERR
+    assert "File name too long" in proc.stderr and "ppp" in proc.stderr
+    assert not list(tmp_path.iterdir())
+
+
+def _die(x: int) -> list[dict]:
+    os.kill(os.getpid(), signal.SIGKILL)  # as the out-of-memory killer would
+    return [{"x": x}]
+
+
+def test_workers_that_keep_dying_are_named_as_such(tmp_path):
+    tasks = [Task(f"x={i}", _die, {"x": i}) for i in range(2)]
+    with pytest.raises(WorkersLostError, match="most likely out of memory"):
+        run_tasks("dying", tasks, tmp_path, jobs=2, progress=False)
+
+
+def test_the_cli_maps_lost_workers_and_os_errors(monkeypatch, capsys):
+    def lost(args):
+        raise WorkersLostError("the worker processes died 3 times")
+
+    def disk(args):
+        raise OSError(28, "No space left on device", "/out/table1.csv")
+
+    for fn, code, line in ((lost, cli.EXIT_OSERR, "the worker processes died 3 times"),
+                           (disk, cli.EXIT_IOERR,
+                            "No space left on device: '/out/table1.csv'")):
+        monkeypatch.setattr(cli, "_cmd_errata", fn)
+        assert cli.main(["errata"]) == code
+        assert capsys.readouterr().err == f"swarmstab errata: error: {line}\n"
