@@ -27,9 +27,12 @@ def pyplot():
 
 def save_figure(fig, path: Path) -> None:
     """Save by the suffix of ``path``, without timestamps (same bytes on every build)."""
-    fmt = Path(path).suffix.lstrip(".") or "png"
-    metadata = {"Date": None} if fmt == "svg" else {}
-    fig.savefig(path, format=fmt, dpi=110, metadata=metadata)
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    # the formats whose writers take metadata: without their dates (JPEG, TIFF and WebP take
+    # none, and refuse the argument)
+    stamp = {"svg": {"Date": None}, "pdf": {"CreationDate": None}, "png": {},
+             "eps": {}, "ps": {}}.get(fmt)
+    fig.savefig(path, format=fmt, dpi=110, **({} if stamp is None else {"metadata": stamp}))
     pyplot().close(fig)
 
 

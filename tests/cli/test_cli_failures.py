@@ -8,10 +8,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from swarmstab import cli
 from swarmstab.support.failures import WorkersLostError
+from swarmstab.support.outputs import PLOT_FORMATS
 from swarmstab.validation.runner import Task, run_tasks
 
 
@@ -79,3 +81,14 @@ def test_the_cli_maps_lost_workers_and_os_errors(monkeypatch, capsys):
         monkeypatch.setattr(cli, "_cmd_errata", fn)
         assert cli.main(["errata"]) == code
         assert capsys.readouterr().err == f"swarmstab errata: error: {line}\n"
+
+
+@pytest.mark.parametrize("fmt", PLOT_FORMATS)
+def test_every_plot_format_offered_is_written(tmp_path, fmt):
+    """Each suffix --plot accepts is a file matplotlib writes (JPEG, TIFF and WebP take no
+    metadata argument: they failed with exit 70)."""
+    from swarmstab.stability.plotting import plot_lines
+
+    path = tmp_path / f"curve.{fmt}"
+    plot_lines(path, {"a": (np.arange(3.0), np.ones(3))}, "x", "y", "t")
+    assert path.stat().st_size > 0
