@@ -20,11 +20,12 @@ from pathlib import Path
 from typing import Any
 
 from swarmstab.derivations.errors import CheckFailedError, InputError
-from swarmstab.support.failures import WorkersLostError
+from swarmstab.support.failures import SchedulerUnavailableError, WorkersLostError
 
 EXIT_USAGE = 2
 EXIT_CHECK = 3
 EXIT_INTERNAL = 70
+EXIT_UNAVAILABLE = 69  # sysexits EX_UNAVAILABLE: the Dask scheduler did not answer
 EXIT_OSERR = 71  # sysexits EX_OSERR: the system took the worker processes away
 EXIT_IOERR = 74  # sysexits EX_IOERR: a file could not be written or read (disk full, ...)
 EXIT_INTERRUPT = 130
@@ -282,10 +283,10 @@ def _run_experiments(args: argparse.Namespace, names: list[str], options: dict[s
 
     size = "quick" if args.quick else "full"
     tasks = {name: registry.get(name).tasks(size, **options) for name in names}
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
     results = {}
     with _sweep_client(args) as client:
+        if out is not None:  # once the scheduler answers
+            out.mkdir(parents=True, exist_ok=True)
         for name in names:
             results[name] = run_tasks(name, tasks[name], out, jobs=args.jobs,
                                       progress=None if not args.quiet else False,
@@ -393,8 +394,8 @@ def _cmd_readings(args: argparse.Namespace) -> int:
     budget = args.budget if args.budget is not None else (
         readings.QUICK_BUDGET if args.quick else readings.BUDGET)
     readings.screen_design(len(factors or readings.FACTORS), budget)  # refuse before any work
-    out.mkdir(parents=True, exist_ok=True)
     with _sweep_client(args) as client:
+        out.mkdir(parents=True, exist_ok=True)  # once the scheduler answers
         doc = readings.run_audit(budget=budget, quick=args.quick, out=out, jobs=args.jobs,
                                  factors=factors, progress=None if not args.quiet else False,
                                  client=client)
@@ -850,6 +851,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except WorkersLostError as exc:
         _say(f"{name}: error: {exc}")
         return EXIT_OSERR
+    except SchedulerUnavailableError as exc:
+        _say(f"{name}: error: {exc}")
+        return EXIT_UNAVAILABLE
     except OSError as exc:  # the machine's files: disk full, name too long, wrong kind of path
         _say(f"{name}: error: {_os_error_text(exc)}")
         return EXIT_IOERR

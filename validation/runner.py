@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from swarmstab.derivations.errors import InputError
-from swarmstab.support.failures import WorkersLostError
+from swarmstab.support.failures import SchedulerUnavailableError, WorkersLostError
 from swarmstab.support.outputs import json_ready, write_atomic
 from swarmstab.support.progress import Progress
 from swarmstab.validation.journal import Journal, Row, journal_key
@@ -49,6 +49,8 @@ from swarmstab.validation.provenance import task_hash
 
 #: Environment variable naming the Dask scheduler (``tcp://host:port`` or ``local``).
 SCHEDULER_ENV = "SWARMSTAB_SCHEDULER"
+#: The protocols of a Dask address.
+SCHEDULER_SCHEMES = ("tcp", "tls", "ucx", "ws", "wss", "inproc")
 #: Times a task is resubmitted after its worker died (local pool and Dask alike).
 RETRIES = 2
 
@@ -91,9 +93,28 @@ def scheduler_address(scheduler: str | None) -> str | None:
     value = scheduler if scheduler is not None else os.environ.get(SCHEDULER_ENV)
     if value is None or value == "":
         return None
-    if value != "local" and "://" not in value:
-        raise InputError(f"scheduler must be 'local' or an address like tcp://host:8786, got "
-                         f"{value!r}")
+    if value == "local":
+        return value
+    from urllib.parse import urlsplit
+
+    try:
+        parts = urlsplit(value)
+    except ValueError:
+        parts = None
+    try:
+        port = parts.port if parts is not None else None
+    except ValueError:  # not a number
+        port = None
+    hint = "an address like tcp://host:8786, or 'local'"
+    if parts is None or parts.scheme not in SCHEDULER_SCHEMES:
+        scheme = f"{parts.scheme}://" if parts is not None and parts.scheme else "no scheme"
+        more = " (the dashboard's URL? the scheduler itself listens on tcp://host:8786)" \
+            if parts is not None and parts.scheme in ("http", "https") else ""
+        raise InputError(f"scheduler must be {hint}, got {value!r}: {scheme} is not a Dask "
+                         f"protocol{more}")
+    if not parts.hostname or port is None or parts.path not in ("", "/"):
+        raise InputError(f"scheduler must be {hint}, got {value!r}: it needs a host and a "
+                         f"port")
     return value
 
 
@@ -195,8 +216,9 @@ def dask_client(address: str, jobs: int) -> Iterator[Any]:
         return
     try:
         client = Client(address, timeout="20s")
-    except OSError as exc:
-        raise InputError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerUnavailableError(f"cannot reach the Dask scheduler at {address!r}: "
+                                        f"{' '.join(str(exc).split())[:200]}") from None
     with client:
         yield client
 

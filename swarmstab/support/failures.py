@@ -9,4 +9,9 @@ class WorkersLostError(RuntimeError):
     out-of-memory killer): not a bug of the task, and not bad input."""
 
 
-__all__ = ["WorkersLostError"]
+class SchedulerUnavailableError(RuntimeError):
+    """The Dask scheduler named by ``--scheduler`` (or ``$SWARMSTAB_SCHEDULER``) did not
+    answer: the address is well formed, the service is not there."""
+
+
+__all__ = ["SchedulerUnavailableError", "WorkersLostError"]

@@ -92,3 +92,30 @@ def test_every_plot_format_offered_is_written(tmp_path, fmt):
     path = tmp_path / f"curve.{fmt}"
     plot_lines(path, {"a": (np.arange(3.0), np.ones(3))}, "x", "y", "t")
     assert path.stat().st_size > 0
+
+
+@pytest.mark.parametrize(("address", "needle"), [
+    ("foo://bar", "foo:// is not a Dask protocol"),
+    ("http://127.0.0.1:8787", "the dashboard's URL?"),
+    ("tcp://", "it needs a host and a port"),
+    ("tcp://host:port", "it needs a host and a port"),
+    ("127.0.0.1:8786", "no scheme is not a Dask protocol"),
+])
+def test_a_malformed_scheduler_is_bad_input_and_leaves_no_out(tmp_path, capsys, address,
+                                                              needle):
+    out = tmp_path / "out"
+    assert cli.main(["validate", "nuav", "--quick", "--quiet", "--scheduler", address,
+                     "--out", str(out)]) == cli.EXIT_USAGE
+    err = capsys.readouterr().err
+    assert needle in err and repr(address) in err
+    assert not out.exists()
+
+
+@pytest.mark.slow
+def test_an_unreachable_scheduler_is_unavailable_and_leaves_no_out(tmp_path, capsys):
+    pytest.importorskip("distributed")
+    out = tmp_path / "out"
+    assert cli.main(["validate", "nuav", "--quick", "--quiet", "--scheduler",
+                     "tcp://127.0.0.1:9", "--out", str(out)]) == cli.EXIT_UNAVAILABLE
+    assert "cannot reach the Dask scheduler at 'tcp://127.0.0.1:9'" in capsys.readouterr().err
+    assert not out.exists()
