@@ -13,6 +13,7 @@ import argparse
 import contextlib
 import json
 import os
+import signal
 import sys
 import textwrap
 from collections.abc import Callable, Iterator, Sequence
@@ -809,6 +810,20 @@ def _quiet_stdout() -> None:
         pass
 
 
+def _on_sigterm_interrupt() -> Any:
+    """SIGTERM raises KeyboardInterrupt for the whole command (exit 130, as Ctrl-C), not only
+    inside a sweep; the previous handler, to restore (``None`` off the main thread)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def terminated(_signum: int, _frame: object) -> None:
+        raise KeyboardInterrupt("terminated")
+
+    return signal.signal(signal.SIGTERM, terminated)
+
+
 def _say(line: str) -> None:
     """One line on stderr; where stderr is closed, nowhere (never into stdout or --json)."""
     with contextlib.suppress(OSError, ValueError, AttributeError):
@@ -831,6 +846,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # --help (0) or a usage error (2, one line already printed)
         return int(exc.code) if isinstance(exc.code, int) else EXIT_USAGE
     name = f"swarmstab {args.command}"
+    previous = _on_sigterm_interrupt()
     try:
         code = int(args.run(args))
         sys.stdout.flush()
@@ -862,9 +878,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     except Exception as exc:  # the one place a bug meets the user: one line, exit 70
         text = " ".join(str(exc).split())[:300]
-        print(f"{name}: internal error ({type(exc).__name__}: {text}); this is a bug, please "
-              f"report it", file=sys.stderr)
+        _say(f"{name}: internal error ({type(exc).__name__}: {text}); this is a bug, please "
+             f"report it")
         return EXIT_INTERNAL
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

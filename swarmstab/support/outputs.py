@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import contextlib
+import glob
 import math
 import os
 import tempfile
@@ -84,13 +85,25 @@ def check_output_dir(path: str | os.PathLike[str], field: str) -> Path:
     return p
 
 
+def _temporary(path: Path) -> Path:
+    """A new temporary sibling ``.NAME.XXXX.SUFFIX`` of ``path``, after removing the ones a
+    killed run left behind (SIGKILL skips every ``finally``): only this module writes such
+    names, and one file is written by one command at a time."""
+    for stale in path.parent.glob(f".{glob.escape(path.name)}.*{glob.escape(path.suffix)}"):
+        with contextlib.suppress(OSError):
+            if stale.is_file():
+                stale.unlink()
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(fd)
+    return Path(tmp)
+
+
 @contextlib.contextmanager
 def atomic_path(path: Path) -> Iterator[Path]:
     """Yield a temporary path in ``path``'s directory; rename it to ``path`` on success."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
+    tmp = _temporary(path)
     try:
-        yield Path(tmp)
+        yield tmp
         os.chmod(tmp, 0o644)  # mkstemp's 0600 is too private for output files
         os.replace(tmp, path)
     finally:
@@ -127,11 +140,9 @@ class OutputSet:
         temps: list[tuple[Path, Path]] = []
         try:
             for path, writer in self._items:
-                fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
-                                            suffix=path.suffix)
-                os.close(fd)
-                temps.append((Path(name), path))
-                writer(Path(name))
+                temp = _temporary(path)
+                temps.append((temp, path))
+                writer(temp)
             for temp, path in temps:
                 os.chmod(temp, 0o644)
                 os.replace(temp, path)

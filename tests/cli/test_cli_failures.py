@@ -119,3 +119,33 @@ def test_an_unreachable_scheduler_is_unavailable_and_leaves_no_out(tmp_path, cap
                      "tcp://127.0.0.1:9", "--out", str(out)]) == cli.EXIT_UNAVAILABLE
     assert "cannot reach the Dask scheduler at 'tcp://127.0.0.1:9'" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_killed_writers_temporary_file_is_removed_on_the_next_write(tmp_path):
+    """SIGKILL skips every cleanup: the temporary sibling of a figure stays; the next write of
+    that file removes it (and leaves other files alone)."""
+    from swarmstab.support.outputs import write_text_atomic
+
+    stale = tmp_path / ".eigen_overlay.png.k3j2x1.png"
+    stale.write_bytes(b"half a figure")
+    other = tmp_path / ".other.png.abc.png"
+    other.write_bytes(b"another file's")
+    write_text_atomic(tmp_path / "eigen_overlay.png", "whole")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".other.png.abc.png",
+                                                         "eigen_overlay.png"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [("validate", "radius", "--quiet", "--backend", "numpy"),
+                                  ("reproduce", "table1", "--seeds", "20", "--quiet")])
+def test_sigterm_ends_a_command_with_the_interrupt_status(tmp_path, argv):
+    proc = subprocess.Popen([sys.executable, "-m", "swarmstab.cli", *argv, "--out",
+                             str(tmp_path / "out")], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    import time
+
+    time.sleep(6.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == cli.EXIT_INTERRUPT, err
+    assert "interrupted" in err and "Traceback" not in err
