@@ -273,17 +273,20 @@ def _experiment_dir(args: argparse.Namespace) -> Path | None:
 
 
 def _run_experiments(args: argparse.Namespace, names: list[str], options: dict[str, Any],
-                     out: Path | None) -> dict[str, list[dict]]:
+                     out: Path | None, extra: tuple[str, ...] = ()) -> dict[str, list[dict]]:
     """Run the registry's experiments ``names`` (their tasks at ``--quick``'s size, with the
     single-case ``options``) on the pool or the cluster; their summarised rows by name. With
     ``out``, each experiment's rows, extra files and (unless ``--no-figures``) figures are
-    written there."""
-    from swarmstab.support.outputs import write_text_atomic
+    written there (``extra``: other names the command writes there, checked with them)."""
+    from swarmstab.support.outputs import check_output_targets, write_text_atomic
     from swarmstab.validation import registry
     from swarmstab.validation.runner import run_tasks
 
     size = "quick" if args.quick else "full"
     tasks = {name: registry.get(name).tasks(size, **options) for name in names}
+    if out is not None:  # every target of the wrong kind is refused before the work
+        check_output_targets(out, [*(n for name in names
+                                     for n in registry.get(name).outputs()), *extra])
     results = {}
     with _sweep_client(args) as client:
         if out is not None:  # once the scheduler answers
@@ -351,7 +354,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         raise InputError("reproduce figures needs --out DIR")
     names = [e.name for e in registry.experiments("reproduce", in_all=True)] \
         if args.what == "all" else ([] if args.what == "figures" else [args.what])
-    results = _run_experiments(args, names, {"seeds": args.seeds}, out)
+    results = _run_experiments(args, names, {"seeds": args.seeds}, out,
+                               extra=("claims.json", "figures/"))
     claims = reproduce.claims_summary(results)
     if out is not None:
         if claims:

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from swarmstab.derivations.errors import InputError
+from swarmstab.derivations.errors import CheckFailedError, InputError
 
 Size = Literal["quick", "full", "report-quick", "report"]
 #: The sizes of every experiment: the CLI's ``--quick`` and default, the report's ``--quick``
@@ -78,6 +78,7 @@ class Experiment:
     render: Callable[[Rows], str] | None = None
     runs_own_sweep: bool = field(default=False)
     in_report: bool = True
+    file_names: tuple[str, ...] = ()
 
     def tasks(self, size: str = "full", **options: Any) -> list[Any]:
         """The tasks at ``size`` (:data:`SIZES`), with the single-case ``options``."""
@@ -94,13 +95,24 @@ class Experiment:
                              f"'{self.command} {self.name}'{where}")
         return self.make_tasks(size, **{k: v for k, v in options.items() if v is not None})
 
+    def outputs(self) -> list[str]:
+        """What the experiment writes in an ``--out`` directory: its journal, its rows as JSON
+        and CSV, its extra files (:attr:`file_names`) and, with figures, ``figures/``."""
+        return [f"{self.name}.jsonl", f"{self.name}.json", f"{self.name}.csv",
+                *self.file_names, *(["figures/"] if self.draw is not None else [])]
+
     def summarise(self, rows: Rows) -> Rows:
         """The experiment's rows from its tasks' rows."""
         return self.summarise_rows(rows) if self.summarise_rows is not None else rows
 
     def files(self, rows: Rows) -> dict[str, str]:
-        """Extra text files (name to content) written beside the rows."""
-        return self.make_files(rows) if self.make_files is not None else {}
+        """Extra text files (name to content, the names of :attr:`file_names`) written beside
+        the rows."""
+        files = self.make_files(rows) if self.make_files is not None else {}
+        if set(files) != set(self.file_names):
+            raise CheckFailedError(f"{self.name}: wrote {sorted(files)}, declared "
+                                   f"{sorted(self.file_names)}")
+        return files
 
     def figures(self, rows: Rows, out: Path) -> list[Path]:
         """Draw the experiment's figures under ``out``; their paths."""
@@ -270,6 +282,7 @@ def _entries() -> dict[str, Experiment]:
     table = [
         Experiment("eigen", "validate", "eigen_fit", "two-UAV eigenvalues fitted to simulation",
                    _eigen_tasks, summarise_rows=_eigen_summary, make_files=_eigen_files,
+                   file_names=("eigen_orders.json",),
                    draw=_figures("eigen_figures"), columns=_columns("eigen_fit"),
                    render=_eigen_text),
         Experiment("radius", "validate", "radius", "steady circle radius against (61)",
@@ -299,6 +312,7 @@ def _entries() -> dict[str, Experiment]:
             name, "reproduce", "reproduce", what, _reproduction(name), options=("seeds",),
             in_report=name != "sensitivity",
             make_files=_side_by_side_file(name) if tables else None,
+            file_names=(f"{name}_side_by_side.md",) if tables else (),
             columns=_reproduce_columns(name), render=_side_by_side(name) if tables else None))
     table += [
         Experiment("readings", "reproduce", "readings", "the readings audit: every reading "

@@ -42,7 +42,7 @@ from typing import Any
 
 from swarmstab.derivations.errors import InputError
 from swarmstab.support.failures import SchedulerUnavailableError, WorkersLostError
-from swarmstab.support.outputs import json_ready, write_atomic
+from swarmstab.support.outputs import OutputSet, json_ready
 from swarmstab.support.progress import Progress
 from swarmstab.validation.journal import Journal, Row, journal_key
 from swarmstab.validation.provenance import task_hash
@@ -296,10 +296,12 @@ def run_tasks(name: str, tasks: Sequence[Task], out: Path | None, jobs: int = 1,
                 from exc
     bar.close()
     rows = [r for h in hashes for r in done[h]]
-    if out is not None:
-        write_atomic(out / f"{name}.json", lambda p: p.write_text(
+    if out is not None:  # both or neither
+        outputs = OutputSet()
+        outputs.add(out / f"{name}.json", lambda p: p.write_text(
             json.dumps(rows, indent=1, allow_nan=False)))
-        write_atomic(out / f"{name}.csv", lambda p: p.write_text(to_csv(rows)))
+        outputs.add(out / f"{name}.csv", lambda p: p.write_text(to_csv(rows)))
+        outputs.commit()
     return rows
 
 

@@ -40,6 +40,47 @@ def _probe_directory(directory: Path, field: str) -> None:
         os.unlink(tmp)
 
 
+#: Characters a temporary sibling adds to a file name (``.NAME.XXXXXXXX.SUFFIX``).
+TEMP_EXTRA = 10
+
+
+def _name_max(directory: Path) -> int:
+    """The longest file name ``directory``'s file system takes (255 where it cannot say)."""
+    existing = directory
+    while not existing.exists() and existing.parent != existing:
+        existing = existing.parent
+    try:
+        return int(os.pathconf(existing, "PC_NAME_MAX"))
+    except (OSError, ValueError):
+        return 255
+
+
+def _check_names(p: Path, field: str, text: str, extra: int) -> None:
+    """Every component of ``p`` fits the file system's name limit (the last one with the
+    ``extra`` characters its temporary sibling adds)."""
+    limit = _name_max(p.parent)
+    parts = p.parts
+    for i, part in enumerate(parts):
+        room = limit - (extra if i == len(parts) - 1 else 0)
+        if len(os.fsencode(part)) > room:
+            raise InputError(f"{field}: the name {part[:40]!r}... is {len(os.fsencode(part))} "
+                             f"bytes; the file system takes at most {room} here, got {text!r}")
+
+
+def check_output_targets(directory: Path, names: list[str], field: str = "--out") -> None:
+    """Before any work: each file a command will write in ``directory`` is not a directory,
+    and each directory it will fill (a name ending in ``/``) is not a file."""
+    for name in names:
+        target = directory / name.rstrip("/")
+        if name.endswith("/"):
+            if target.exists() and not target.is_dir():
+                raise InputError(f"{field}: {str(target)!r} must be a directory, it is a file")
+        elif target.is_dir():
+            raise InputError(f"{field}: {str(target)!r} must be a file, it is a directory")
+        elif target.is_symlink() and not target.exists():
+            raise InputError(f"{field}: {str(target)!r} is a dangling symbolic link")
+
+
 def check_output_file(path: str | os.PathLike[str], field: str,
                       suffixes: tuple[str, ...] | None = None) -> Path:
     """Validate an output file path before any work starts.
@@ -55,8 +96,11 @@ def check_output_file(path: str | os.PathLike[str], field: str,
         if ext not in suffixes:
             raise InputError(f"{field} must end in one of {', '.join('.' + s for s in suffixes)}"
                              f", got {text!r}")
+    _check_names(p, field, text, TEMP_EXTRA + len(p.suffix))  # first: see check_output_dir
     if p.is_dir():
         raise InputError(f"{field} must be a file path, got the directory {text!r}")
+    if p.is_symlink() and not p.exists():
+        raise InputError(f"{field} is a dangling symbolic link, got {text!r}")
     parent = p.parent
     if not parent.exists():
         raise InputError(f"{field}: directory {str(parent)!r} does not exist")
@@ -72,6 +116,9 @@ def check_output_dir(path: str | os.PathLike[str], field: str) -> Path:
     if not text.strip():
         raise InputError(f"{field} needs a directory name, got {text!r}")
     p = Path(text)
+    _check_names(p, field, text, 0)  # first: stat calls on a name too long raise
+    if p.is_symlink() and not p.exists():
+        raise InputError(f"{field} is a dangling symbolic link, got {text!r}")
     if p.exists() and not p.is_dir():
         raise InputError(f"{field} must be a directory, got the file {text!r}")
     existing = p
@@ -173,5 +220,6 @@ def json_ready(value: Any, missing: dict[str, str] | None = None, where: str = "
     return value
 
 
-__all__ = ["PLOT_FORMATS", "OutputSet", "atomic_path", "check_output_dir", "check_output_file",
+__all__ = ["PLOT_FORMATS", "TEMP_EXTRA", "OutputSet", "atomic_path", "check_output_dir",
+           "check_output_file", "check_output_targets",
            "json_ready", "write_atomic", "write_text_atomic"]

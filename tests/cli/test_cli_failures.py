@@ -48,12 +48,12 @@ def test_with_stderr_closed_nothing_lands_in_stdout():
     assert proc.returncode == cli.EXIT_USAGE and proc.stdout == ""
 
 
-def test_a_name_too_long_for_the_file_system_is_an_io_error(tmp_path):
+def test_a_name_too_long_for_the_file_system_is_refused_before_the_work(tmp_path):
     plot = tmp_path / ("p" * 300 + ".png")
     proc = _swarmstab("simulate", "gca-2d-head-on", "--set", "horizon=1", "--quiet",
                       "--backend", "numpy", "--plot", str(plot))
-    assert proc.returncode == cli.EXIT_IOERR
-    assert "File name too long" in proc.stderr and "ppp" in proc.stderr
+    assert proc.returncode == cli.EXIT_USAGE
+    assert "is 304 bytes; the file system takes at most 241" in proc.stderr
     assert not list(tmp_path.iterdir())
 
 
@@ -149,3 +149,43 @@ def test_sigterm_ends_a_command_with_the_interrupt_status(tmp_path, argv):
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == cli.EXIT_INTERRUPT, err
     assert "interrupted" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(("argv", "make", "needle"), [
+    (["validate", "nuav"], ("dir", "nuav.csv"), "must be a file, it is a directory"),
+    (["validate", "nuav"], ("dir", "nuav.json"), "must be a file, it is a directory"),
+    (["validate", "nuav"], ("file", "figures"), "must be a directory, it is a file"),
+    (["validate", "eigen"], ("dir", "eigen_orders.json"), "must be a file, it is a directory"),
+    (["reproduce", "table1"], ("dir", "table1_side_by_side.md"),
+     "must be a file, it is a directory"),
+    (["reproduce", "table2"], ("dir", "claims.json"), "must be a file, it is a directory"),
+])
+def test_a_target_of_the_wrong_kind_is_refused_before_any_work(tmp_path, capsys, monkeypatch,
+                                                               argv, make, needle):
+    from swarmstab.validation import runner
+
+    def no_work(*a, **k):
+        raise AssertionError("the work started")
+
+    monkeypatch.setattr(runner, "run_tasks", no_work)
+    kind, name = make
+    (tmp_path / name).mkdir() if kind == "dir" else (tmp_path / name).write_text("x")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert cli.main([*argv, "--quick", "--quiet", "--out", str(tmp_path)]) == cli.EXIT_USAGE
+    assert needle in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_dangling_links_and_names_too_long_are_refused_up_front(tmp_path, capsys):
+    link = tmp_path / "out"
+    link.symlink_to(tmp_path / "nowhere")
+    assert cli.main(["validate", "nuav", "--quick", "--out", str(link)]) == cli.EXIT_USAGE
+    assert "dangling symbolic link" in capsys.readouterr().err
+    long_dir = tmp_path / ("d" * 256)
+    assert cli.main(["validate", "nuav", "--quick", "--out", str(long_dir)]) == cli.EXIT_USAGE
+    assert "the file system takes at most 255" in capsys.readouterr().err
+    plot = tmp_path / ("p" * 249 + ".png")  # fits, but its temporary sibling would not
+    assert cli.main(["simulate", "gca-2d-head-on", "--quiet", "--plot", str(plot)]) == \
+        cli.EXIT_USAGE
+    assert "the file system takes at most 241" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
