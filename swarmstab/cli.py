@@ -432,7 +432,10 @@ def _parse_values(text: str) -> list[float]:
                 raise ValueError
             values = [float(v) for v in np.linspace(float(lo), float(hi), int(count))]
         else:
-            values = [float(v) for v in text.split(",") if v.strip()]
+            items = text.split(",")
+            if any(not v.strip() for v in items):  # "1,,2", "1,2,": an empty value
+                raise InputError(f"--values has an empty value, got {text!r}")
+            values = [float(v) for v in items]
     except ValueError:
         raise InputError(bad) from None
     if not values:

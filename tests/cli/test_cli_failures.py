@@ -189,3 +189,9 @@ def test_dangling_links_and_names_too_long_are_refused_up_front(tmp_path, capsys
         cli.EXIT_USAGE
     assert "the file system takes at most 241" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+@pytest.mark.parametrize("values", ["1,,2", "1,2,", ",1"])
+def test_an_empty_value_in_a_list_is_refused(capsys, values):
+    assert cli.main(["locus", "V", "--values", values]) == cli.EXIT_USAGE
+    assert f"--values has an empty value, got {values!r}" in capsys.readouterr().err

@@ -64,6 +64,8 @@ CASES = [
     ["locus", "V2", "--values", "5e-324:1:3"],
     ["locus", "V", "--values", ""],
     ["locus", "V", "--values", ","],
+    ["locus", "V", "--values", "1,,2"],
+    ["locus", "V", "--values", "1,2,"],
     ["locus", "V", "--values", "5e-324"],
     ["locus", "V", "--values", "1:2:1"],
     ["locus", "k", "--values", "nan"],
