@@ -425,6 +425,8 @@ def _parse_values(text: str) -> list[float]:
     import numpy as np
 
     bad = f"--values must be 'a,b,c' or 'lo:hi:count' with at least one value, got {text!r}"
+    if ":" not in text and text.strip(" ,") and any(not v.strip() for v in text.split(",")):
+        raise InputError(f"--values has an empty value, got {text!r}")  # "1,,2", "1,2,"
     try:
         if ":" in text:
             lo, hi, count = text.split(":")
@@ -432,10 +434,7 @@ def _parse_values(text: str) -> list[float]:
                 raise ValueError
             values = [float(v) for v in np.linspace(float(lo), float(hi), int(count))]
         else:
-            items = text.split(",")
-            if any(not v.strip() for v in items):  # "1,,2", "1,2,": an empty value
-                raise InputError(f"--values has an empty value, got {text!r}")
-            values = [float(v) for v in items]
+            values = [float(v) for v in text.split(",")]
     except ValueError:
         raise InputError(bad) from None
     if not values:
