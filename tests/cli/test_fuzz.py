@@ -206,13 +206,20 @@ def test_scenario_files(tmp_path, capsys):
 
 
 def test_unreadable_scenario_file(tmp_path, capsys):
+    """A file that cannot be read: mode 000 (which root reads through) and, for everyone,
+    root included, the reading process's own memory at offset 0 (``/proc/self/mem``: EIO)."""
     path = tmp_path / "secret.toml"
     path.write_text('base = "gca-3d"\n')
     path.chmod(0)
-    if os.access(path, os.R_OK):
-        pytest.skip("running as root: mode 000 does not stop reading")
-    code, _, err = _outcome(capsys, ["simulate", str(path)])
-    assert code == 2 and "cannot be read" in err
+    cases = [] if os.access(path, os.R_OK) else [path]
+    if Path("/proc/self/mem").exists():
+        link = tmp_path / "memory.toml"
+        link.symlink_to("/proc/self/mem")
+        cases.append(link)
+    assert cases, "no unreadable file on this system"
+    for case in cases:
+        code, _, err = _outcome(capsys, ["simulate", str(case)])
+        assert code == 2 and f"scenario file {str(case)!r} cannot be read" in err
 
 
 def test_broken_pipe_is_quiet():

@@ -19,8 +19,10 @@ NAMES = {name: sp.Symbol(name, real=True) for name in
 TRANSFORMS = (*standard_transformations, implicit_multiplication_application)
 
 
-def read_back(text: str) -> sp.Expr:
-    local = {**NAMES, "pi": sp.pi, "sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos}
+def read_back(text: str, names: dict[str, sp.Symbol] = NAMES) -> sp.Expr:
+    """Parse the terminal form with ``names`` standing for its symbols (their assumptions
+    included: a symbol parsed without them is another symbol)."""
+    local = {**names, "pi": sp.pi, "sqrt": sp.sqrt, "sin": sp.sin, "cos": sp.cos}
     return parse_expr(text.replace("^", "**"), local_dict=local, transformations=TRANSFORMS)
 
 
@@ -45,11 +47,18 @@ def test_sympy_latex_reads_back(expr):
 
 
 def test_the_derived_relative_rates_read_back():
-    for rate in derive_relative_model().rates.values():
-        free = {s.name for s in rate.free_symbols}
-        if not free <= set(NAMES):
-            continue  # the relative headings render as Greek-with-subscript pairs
-        assert sp.simplify(read_back(latex_to_text(sp.latex(rate))) - rate) == 0
+    """Every derived rate (32)-(38), printed as text, parses back to itself, each symbol read
+    as the derivation's own (``V_1`` positive, ``psi_1`` real, ...)."""
+    rates = derive_relative_model().rates
+    checked = []
+    for name, rate in rates.items():
+        names = {s.name: s for s in rate.free_symbols}
+        assert {"psi", "theta"} & set(names), name  # every rate involves the LOS angles
+        back = read_back(latex_to_text(sp.latex(rate)), names)
+        assert back.free_symbols == rate.free_symbols, name
+        assert sp.simplify(back - rate) == 0, name
+        checked.append(name)
+    assert checked == list(rates) and len(checked) == 7
 
 
 def test_matrices_and_fences():

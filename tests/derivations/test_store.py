@@ -42,11 +42,13 @@ def test_every_derivation_is_registered():
 
 @pytest.mark.parametrize("name", sorted(_registry()))
 def test_stored_entry_equals_the_fresh_derivation(name, store_dir):
-    # The session's store started empty (conftest), so the first call derived the object in
-    # this process; the entry on disk, read back independently, must equal it.
+    # The entry on disk (written by this session or an earlier one, in any process) must
+    # equal a derivation made afresh here, by the undecorated function: never the store
+    # compared with itself.
     assert str(store.store_dir()).startswith(store_dir)
     fn = store.REGISTRY[name]
-    fresh = fn()
+    fn()  # the entry exists after this
+    fresh = fn.fresh()
     path = store.entry_path(name, tuple(
         p.default for p in __import__("inspect").signature(fn.fresh).parameters.values()))
     assert path.exists(), path
