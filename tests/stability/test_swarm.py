@@ -188,6 +188,17 @@ def test_every_preset_runs(name):
     s = result.summary()
     assert result.states.shape[2] == sc.n_uavs and np.all(np.isfinite(result.states))
     assert s["min_separation"] >= 0 and len(s["c_max"]) == len(sc.groups)
+    # the kinematics (1)-(5) with the load-factor limits: between two frames T apart a UAV
+    # flies at speed V on a path whose direction turns at most at omega = |eta_max| / V, so
+    # its chord is at most V T and at least the chord of the tightest turn, 2 V/omega
+    # sin(omega T/2) (rounding and the RK4 step aside: 1e-9 relative)
+    T = np.diff(result.times)[:, None]
+    chord = np.linalg.norm(np.diff(result.states[0, :, :, :3], axis=0), axis=-1)
+    eta = np.hypot(sc.eta_H_max, sc.eta_V_max if sc.dims == 3 else 0.0)
+    omega = eta / sc.V
+    assert np.all(omega * T <= np.pi)
+    assert np.all(chord <= sc.V * T * (1 + 1e-9))
+    assert np.all(chord >= 2 * sc.V / omega * np.sin(omega * T / 2) * (1 - 1e-9))
     if sc.dims == 2:
         assert np.all(result.states[..., 2] == 0) and np.all(result.states[..., 4] == 0)
 
@@ -209,8 +220,14 @@ def test_noise_is_perceived_not_flown():
     assert not np.allclose(clean.states, noisy.states)
 
 
-def test_sampled_controller_mode_runs_and_differs_slightly():
-    sc = replace(PRESETS["gca-3d"], horizon=20.0)
-    a, b = simulate(sc), simulate(replace(sc, integrator="sampled"))
-    gap = np.max(np.abs(a.states[..., :3] - b.states[..., :3]))
-    assert 0 < gap < 50.0
+def test_sampled_controller_mode_converges_to_the_rules_at_every_stage():
+    """Holding the rules' command over a step (``sampled``) is a first-order approximation of
+    evaluating them at every RK4 stage: the two differ, and the difference at a fixed time
+    shrinks at least as fast as the step (measured: 0.33, 0.23, 0.078 m at 5 s for dt = 0.1,
+    0.05, 0.025 s; a ratio of 4.3 over a factor 4 in dt; asserted: more than 2)."""
+    gaps = []
+    for dt in (0.1, 0.025):
+        sc = replace(PRESETS["gca-3d"], horizon=5.0, dt=dt)
+        a, b = simulate(sc), simulate(replace(sc, integrator="sampled"))
+        gaps.append(np.max(np.abs(a.states[-1, ..., :3] - b.states[-1, ..., :3])))
+    assert gaps[1] > 0 and gaps[0] / gaps[1] > 2.0, gaps

@@ -3,13 +3,22 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from swarmstab.cli import main
+from swarmstab.stability.scenario import PRESETS, Weights
+from swarmstab.stability.simulate import simulate
 from swarmstab.validation import paper_data, reproduce
-from swarmstab.validation.outcomes import STRUCTURE_RADIUS, table1_outcome, table2_success
+from swarmstab.validation.census import wilson
+from swarmstab.validation.outcomes import (
+    STRUCTURE_RADIUS,
+    min_within_groups,
+    table1_outcome,
+    table2_success,
+)
 
 
 def test_table1_reconstruction_is_complete():
@@ -58,23 +67,64 @@ def test_table2_criterion_on_constructed_cases():
     assert not table2_success(25.0, c_max, rho=600.0)  # a group lost its stability
 
 
+def _single_runs(sc, seeds: int) -> list:
+    """Each seed simulated on its own (a batch of one): the cells below batch their seeds."""
+    return [simulate(sc, seeds=[b]) for b in range(seeds)]
+
+
 def test_reduced_table1_cell():
-    row = reproduce.table1_cell(25.0, 3, seeds=3, horizon=110.0)[0]
-    assert row["paper"] == "GCA" and row["ours"] in ("C", "CA", "GCA")
-    assert row["fraction_C"] + row["fraction_CA"] + row["fraction_GCA"] == pytest.approx(1.0)
-    assert row["ci_low_paper_outcome"] <= row["fraction_paper_outcome"] <= \
-        row["ci_high_paper_outcome"]
+    """The cell's fractions and class are those of its seeds classified one by one, and its
+    interval is the Wilson interval of the paper's class count."""
+    seeds = 3
+    row = reproduce.table1_cell(25.0, 3, seeds=seeds, horizon=110.0)[0]
+    sc = replace(PRESETS["gca-3d"], z_offset=25.0, scheme="conflict-free", horizon=110.0,
+                 k=2.0)
+    labels = [table1_outcome(int(r.collisions_between[0]), r.series["c_max"][0])
+              for r in _single_runs(sc, seeds)]
+    for cls in ("C", "CA", "GCA"):
+        assert row[f"fraction_{cls}"] == labels.count(cls) / seeds
+    counts = {c: labels.count(c) for c in ("C", "CA", "GCA")}
+    assert counts[row["ours"]] == max(counts.values())
+    assert row["paper"] == paper_data.table1()[(25.0, 3)]
+    assert (row["ci_low_paper_outcome"], row["ci_high_paper_outcome"]) == \
+        wilson(labels.count(row["paper"]), seeds)
 
 
-def test_reduced_table2_and_fig14_and_sensor_range():
-    t2 = reproduce.table2_cell("ICA", 10.0, seeds=2, horizon=100.0)[0]
-    assert 0.0 <= t2["success_fraction"] <= 1.0 and t2["paper"] == "Yes"
-    assert 0.0 <= t2["success_fraction_within"] <= 1.0
+def test_reduced_table2_cell():
+    """Both success fractions are those of the seeds judged one by one, by the smallest
+    distance between groups and within a group."""
+    seeds = 2
+    t2 = reproduce.table2_cell("ICA", 10.0, seeds=seeds, horizon=100.0)[0]
+    sc = replace(PRESETS["ica-3d"], sigma=10.0, horizon=100.0)
+    runs = _single_runs(sc, seeds)
+    between = [table2_success(float(r.min_separation_between[0]), r.series["c_max"][0],
+                              sc.rho) for r in runs]
+    within = [table2_success(float(min_within_groups(r)[0]), r.series["c_max"][0], sc.rho)
+              for r in runs]
+    assert t2["success_fraction"] == sum(between) / seeds
+    assert t2["success_fraction_within"] == sum(within) / seeds
+    assert t2["paper"] == ("Yes" if paper_data.table2()[("ICA", 10.0)] else "No")
     assert t2["agree_within"] == (t2["ours_within"] == t2["paper"])
-    f = reproduce.fig14_point(0.3, 0.5, 0.5, seeds=2, horizon=100.0)[0]
-    assert f["flock_size"] > 0
-    s = reproduce.sensor_range_cell("GCA", 300.0, seeds=2, horizon=100.0)[0]
-    assert 0.0 <= s["success_fraction"] <= 1.0
+
+
+def test_reduced_fig14_point_and_sensor_range_cell():
+    seeds = 2
+    f = reproduce.fig14_point(0.3, 0.5, 0.5, seeds=seeds, horizon=100.0)[0]
+    base = PRESETS["gca-3d"]
+    sc = replace(base, avoidance="none", groups=(base.groups[0],), horizon=100.0,
+                 weights=Weights(w_c=0.3, w_d=0.5, w_h=0.5, w_f=base.weights.w_f, w_a=0.0))
+    sizes = []
+    for r in _single_runs(sc, seeds):
+        half = r.times >= 50.0
+        sizes.append(r.series["flock_size"][0, half, 0].mean())
+    assert f["flock_size"] == pytest.approx(np.mean(sizes), rel=1e-12)
+    assert f["flock_size_std"] == pytest.approx(np.std(sizes), rel=1e-9, abs=1e-12)
+    s = reproduce.sensor_range_cell("GCA", 300.0, seeds=seeds, horizon=100.0)[0]
+    sc = replace(PRESETS["gca-3d"], scheme="conflict-free", rho=300.0, z_offset=20.0,
+                 horizon=100.0)
+    ok = [table1_outcome(int(r.collisions_between[0]), r.series["c_max"][0]) == "GCA"
+          for r in _single_runs(sc, seeds)]
+    assert s["success_fraction"] == sum(ok) / seeds
 
 
 def test_reproduce_cli_table1_json(tmp_path, capsys):
