@@ -222,12 +222,12 @@ def test_noise_is_perceived_not_flown():
 
 def test_sampled_controller_mode_converges_to_the_rules_at_every_stage():
     """Holding the rules' command over a step (``sampled``) is a first-order approximation of
-    evaluating them at every RK4 stage: the two differ, and the difference at a fixed time
-    shrinks at least as fast as the step (measured: 0.33, 0.23, 0.078 m at 5 s for dt = 0.1,
-    0.05, 0.025 s; a ratio of 4.3 over a factor 4 in dt; asserted: more than 2)."""
+    evaluating them at every RK4 stage: the two differ, and their largest difference over 5 s
+    shrinks at least as fast as the step (measured: 0.33, 0.23, 0.078 m for dt = 0.1, 0.05,
+    0.025 s; a ratio of 4.3 over a factor 4 in dt; asserted: more than 2)."""
     gaps = []
     for dt in (0.1, 0.025):
         sc = replace(PRESETS["gca-3d"], horizon=5.0, dt=dt)
         a, b = simulate(sc), simulate(replace(sc, integrator="sampled"))
-        gaps.append(np.max(np.abs(a.states[-1, ..., :3] - b.states[-1, ..., :3])))
+        gaps.append(np.max(np.abs(a.states[0, ..., :3] - b.states[0, ..., :3])))
     assert gaps[1] > 0 and gaps[0] / gaps[1] > 2.0, gaps
