@@ -256,9 +256,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if args.json:
         _print_json([r.as_dict() for r in rows])
         return 0
-    print(f"{'case':26s} {'ours':>12s} {'baseline':>12s} {'ratio':>9s}  unit; baseline")
+    width = max([26, *(len(r.case) for r in rows)])
+    print(f"{'case':{width}s} {'ours':>12s} {'baseline':>12s} {'ratio':>9s}  unit; baseline")
     for r in rows:
-        print(f"{r.case:26s} {r.value:12.4g} {r.baseline_value:12.4g} {r.speedup:9.1f}  "
+        print(f"{r.case:{width}s} {r.value:12.4g} {r.baseline_value:12.4g} {r.speedup:9.1f}  "
               f"{r.unit}; {r.baseline_note}")
     return 0
 
