@@ -3,6 +3,7 @@ experiments and the results store read it, and a new experiment is one entry."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -65,6 +66,7 @@ def test_a_new_experiment_is_one_entry(monkeypatch: pytest.MonkeyPatch, tmp_path
         lambda size: [Task(f"level={i}", _toy_rows, {"level": i})
                       for i in range(2 if size == "quick" else 4)],
         make_files=lambda rows: {"toy_total.txt": str(sum(r["square"] for r in rows))},
+        file_names=("toy_total.txt",),
         columns=lambda: (("level", "level"), ("level^2", "square")))
     monkeypatch.setitem(registry.EXPERIMENTS, "toy", toy)  # type: ignore[index]
     assert "toy" in _choices("validate")
@@ -77,3 +79,7 @@ def test_a_new_experiment_is_one_entry(monkeypatch: pytest.MonkeyPatch, tmp_path
     assert main(["validate", "toy", "--quiet"]) == 0
     text = capsys.readouterr().out
     assert "== validate toy: 4 rows" in text and "level^2" in text and " 9" in text
+    undeclared = dataclasses.replace(toy, file_names=())  # a file it does not declare
+    monkeypatch.setitem(registry.EXPERIMENTS, "toy", undeclared)  # type: ignore[index]
+    assert main(["validate", "toy", "--quick", "--quiet", "--out", str(tmp_path / "b")]) == 3
+    assert "toy: wrote ['toy_total.txt'], declared []" in capsys.readouterr().err
