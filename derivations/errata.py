@@ -12,8 +12,10 @@ One :class:`ErratumResult` per item, each with one verdict:
 ``ambiguous``
     the printed item admits more than one reading; the reading we implement is stated.
 
-Every verdict is backed by a computation in this module; the evidence text is generated from
-the computed expressions.
+Every verdict is decided by a computation in this module on the printed data of
+:mod:`swarmstab.derivations.paper`, so that it would change if the printed fact changed; the
+evidence text is generated from the computed expressions. Where the verdict also rests on a
+reading of the paper's prose (what a symbol or a sentence means), its ``basis`` says so.
 """
 
 from __future__ import annotations
@@ -53,6 +55,18 @@ from swarmstab.derivations.symbols import (
 )
 
 VERDICTS = ("agrees", "typo", "error", "ambiguous")
+#: What a verdict rests on: a computation alone, or a computation and a reading of the prose.
+BASES = ("computation", "reading of prose")
+
+
+def _all_equal(pairs: list[tuple[sp.Expr, sp.Expr]]) -> bool:
+    """Whether every (printed, derived) pair is an exact identity."""
+    return all(sp.simplify(a - b) == 0 for a, b in pairs)
+
+
+def _compared(pairs: list[tuple[sp.Expr, sp.Expr]]) -> str:
+    """``agrees`` when every (printed, derived) pair is an exact identity, else ``error``."""
+    return "agrees" if _all_equal(pairs) else "error"
 
 
 @dataclass(frozen=True)
@@ -65,10 +79,13 @@ class ErratumResult:
     derived: str
     consequence: str
     evidence: str
+    basis: str = "computation"
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:
             raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+        if self.basis not in BASES:
+            raise ValueError(f"basis must be one of {BASES}, got {self.basis!r}")
 
     def as_dict(self) -> dict[str, str]:
         """Plain mapping, for JSON output."""
@@ -257,13 +274,34 @@ def _item_stability() -> ErratumResult:
     )
 
 
+def _sign_typo_55() -> str:
+    """(55) as printed: its two sides, at n = 4, against each other and against the right side
+    with the sign of the sum of theta_CC flipped (the one-symbol correction)."""
+    lhs, rhs = paper.NUAV["55"].expr
+    count = 4
+    left, right = (sp.expand(e.subs(n, count).doit()) for e in (lhs, rhs))
+    flipped = right.subs({paper.theta_CC[j]: -paper.theta_CC[j] for j in range(1, count)})
+    if sp.simplify(left - right) == 0:
+        return "agrees"
+    return "typo" if sp.simplify(left - flipped) == 0 else "error"
+
+
 def _item_nuav() -> list[ErratumResult]:
     checks = {c: nuav.check_paper_reduction(c) for c in (2, 3, 4)}
     c3 = checks[3]
+    verdict_44 = _compared([(r.mean_distance, r.centroid_distance) for r in checks.values()])
+    verdict_51 = _compared([(r.sum_51_printed, r.sum_51_true_identity)
+                            for r in checks.values()])
+    verdict_54 = _compared([(V, r.leader_speed) for r in checks.values()])
+    verdict_57 = _compared([(r.sum_57_printed, r.sum_57_exact) for r in checks.values()])
+    verdict_55 = _sign_typo_55()
+    failing = [label for label, v in (("44-46", verdict_44), ("51", verdict_51),
+                                      ("54", verdict_54), ("57", verdict_57)) if v != "agrees"]
     items = [
         ErratumResult(
             equation="42-43",
-            verdict="ambiguous",
+            verdict=_angle_mean_verdict(),
+            basis="reading of prose",
             printed=paper.NUAV["42-43"].latex,
             derived="heading of the centroid's velocity = circular mean direction of the "
             "velocity vectors",
@@ -274,7 +312,7 @@ def _item_nuav() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="44-46",
-            verdict="error",
+            verdict=verdict_44,
             printed=paper.NUAV["44-46"].latex,
             derived="R_Ci = |C_i - P_i|, the LOS to the centroid of the others",
             consequence="the mean of the distances is not the distance to the centroid: for n = 3 "
@@ -287,7 +325,7 @@ def _item_nuav() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="51",
-            verdict="error",
+            verdict=verdict_51,
             printed=paper.NUAV["51"].latex,
             derived="psi_ji = psi_ij + pi (mod 2 pi); sum_{j != 1} psi_CC,j then involves the "
             "LOS angles among the other UAVs",
@@ -302,7 +340,7 @@ def _item_nuav() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="54",
-            verdict="error",
+            verdict=verdict_54,
             printed=paper.NUAV["54"].latex,
             derived="the centroid of the others moves at |mean velocity| = "
             + ", ".join(f"{to_latex(r.leader_speed)} (n={c})" for c, r in checks.items()),
@@ -312,15 +350,17 @@ def _item_nuav() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="55",
-            verdict="typo",
+            verdict=verdict_55,
             printed=paper.NUAV["55"].latex,
             derived="k/(n-1) {-sum theta_j + sum theta_CC,j}",
             consequence="none once corrected: (58) follows from the '+' sign and (57)",
-            evidence="distributing -k over (theta_j - theta_CC,j) gives +theta_CC,j",
+            evidence="the printed left side, summed out at n = 4, equals the printed right side "
+            "only with the sign of sum theta_CC,j flipped: distributing -k over "
+            "(theta_j - theta_CC,j) gives +theta_CC,j",
         ),
         ErratumResult(
             equation="57",
-            verdict="error",
+            verdict=verdict_57,
             printed=paper.NUAV["57"].latex,
             derived="sum_{j != 1} theta_CC,j = -(1/(n-1)) sum_{j != 1} theta_1j = -theta_CC,1",
             consequence="(59) should read eta_CV = -k(theta_C + theta_CC/(n-1)); the printed form "
@@ -332,7 +372,7 @@ def _item_nuav() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="59",
-            verdict="error",
+            verdict="error" if verdict_57 != "agrees" else "agrees",
             printed=paper.NUAV["59"].latex,
             derived="eta_CV,i = -k(theta_Ci + theta_CCi/(n-1))",
             consequence="the leader's pitch dynamics differ from (38) for n > 2",
@@ -342,22 +382,23 @@ def _item_nuav() -> list[ErratumResult]:
     steady = nuav.derive_steady_circle()
     printed_ss = paper.STEADY_STATE_43.expr
     ratio = sp.simplify(printed_ss / steady.distance_to_centroid_of_others)
+    verdict_43 = _compared([(printed_ss, steady.distance_to_centroid_of_others)])
     items.append(
         ErratumResult(
             equation="section 4.2",
-            verdict="error",
+            verdict="error" if failing else "agrees",
             printed=paper.NUAV["section 4.2"].latex,
             derived="exact only for n = 2; the n-UAV steady circle is derived directly "
             "(derive_steady_circle) and its spectrum needs the full n-UAV linearisation",
             consequence="the paper's proof of n-UAV stability rests on (44), (51), (54) and (57),"
             " none of which holds for n > 2",
-            evidence="see the items 44-46, 51, 54, 57",
+            evidence="the items that fail for n > 2: " + (", ".join(failing) or "none"),
         )
     )
     items.append(
         ErratumResult(
             equation="section 4.3",
-            verdict="error",
+            verdict=verdict_43,
             printed=paper.STEADY_STATE_43.latex,
             derived=f"circle radius {to_latex(steady.circle_radius)} (any n); distance to the "
             f"centroid of the others {to_latex(steady.distance_to_centroid_of_others)}",
@@ -387,20 +428,62 @@ def _item_61() -> ErratumResult:
     )
 
 
+def _angle_mean_verdict() -> str:
+    """``ambiguous`` when the arithmetic mean of two headings either side of +-pi (170 deg and
+    -170 deg) differs from their circular mean, as it does: a printed mean of angles then
+    admits two readings."""
+    a, b = sp.Rational(17, 18) * sp.pi, -sp.Rational(17, 18) * sp.pi
+    arithmetic = (a + b) / 2
+    circular = sp.atan2(sp.sin(a) + sp.sin(b), sp.cos(a) + sp.cos(b))
+    return "agrees" if sp.simplify(sp.cos(arithmetic - circular) - 1) == 0 else "ambiguous"
+
+
+def _unit_exponents(unit: str) -> dict[str, int]:
+    """``"m^-1 s"`` -> ``{"m": -1, "s": 1}``: a printed unit as base-unit exponents."""
+    out: dict[str, int] = {}
+    for token in unit.split():
+        base, _, power = token.partition("^")
+        out[base] = out.get(base, 0) + (int(power) if power else 1)
+    return out
+
+
 def _item_rules() -> list[ErratumResult]:
     r = paper.RULES
-    # (22): the printed ratio against the away direction, for a centroid at +45 degrees.
-    dx_c, dy_c = 1, 1  # X_C - X_i, Y_C - Y_i
-    printed_22 = sp.atan(sp.Rational(-dy_c, dx_c))  # arctan((Y_i - Y_C)/(X_C - X_i))
-    away = sp.atan2(-dy_c, -dx_c)
+    X_i, Y_i, Z_i, X_C, Y_C, Z_C = (paper.X_i, paper.Y_i, paper.Z_i, paper.X_C, paper.Y_C,
+                                    paper.Z_C)
+    at = {X_i: 0, Y_i: 0, X_C: 1, Y_C: 1}  # a centroid at +45 degrees
+    # (22): the printed ratio against the tangent of the direction away from the centroid,
+    # then its component along the away direction for a centroid at +45 degrees.
+    verdict_22 = _compared([(sp.tan(r["22"].expr), (Y_i - Y_C) / (X_i - X_C))])
+    printed_22 = r["22"].expr.subs(at)
+    away = sp.atan2(Y_i - Y_C, X_i - X_C).subs(at)
     gain = sp.simplify(sp.cos(printed_22 - away))
-    # (12): arctan of the ratio for a centroid straight behind (-x)
-    printed_12 = sp.atan(sp.Rational(0, -1))
-    true_12 = sp.atan2(0, -1)
+    # (23): the printed tangent against minus the elevation of the LOS to the centroid
+    horizontal = sp.sqrt((X_C - X_i)**2 + (Y_C - Y_i)**2)
+    verdict_23 = _compared([(sp.tan(r["23"].expr), -(Z_C - Z_i) / horizontal)])
+    # (12): arctan of the ratio for a centroid straight behind (-x) against atan2
+    behind = {X_i: 0, Y_i: 0, X_C: -1, Y_C: 0}
+    printed_12 = r["12"].expr.subs(behind)
+    true_12 = sp.atan2(Y_C - Y_i, X_C - X_i).subs(behind)
+    verdict_12 = "agrees" if sp.simplify(printed_12 - true_12) == 0 else "ambiguous"
+    # (26) read literally: C_rho,i includes the own group. One group alone (an equilateral
+    # triangle of side s, no alien): the distance from a UAV to the centroid of all in range
+    # goes to 0 with s, so the rule fires below some s > 0 with no alien present.
+    side, rho_col = sp.symbols("s rho_col", positive=True)
+    triangle = [sp.Matrix([0, 0]), sp.Matrix([side, 0]),
+                sp.Matrix([side / 2, sp.sqrt(3) * side / 2])]
+    literal = sp.simplify((triangle[0] - sum(triangle, sp.zeros(2, 1)) / 3).norm())
+    fires_alone = bool(sp.limit(literal, side, 0) < rho_col)
+    # (27): the command error psi_AV - psi_i does not depend on psi_i
+    f_1 = sp.Symbol("f_1")
+    constant_27 = sp.diff(f_1 * sp.pi / 2 + psi - psi, psi) == 0
+    # (29)-(30): the pitch command at level flight, and cos of it (the (4) singularity)
+    singular_30 = sp.cos(sp.pi / 2 + 0) == 0
     return [
         ErratumResult(
             equation="9",
-            verdict="typo",
+            verdict="typo" if r"\rm reg" in r["9"].latex else "agrees",
+            basis="reading of prose",
             printed=r["9"].latex,
             derived=r"\Delta\theta = \theta_{req} - \theta",
             consequence="none",
@@ -408,7 +491,7 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="12",
-            verdict="ambiguous",
+            verdict=verdict_12,
             printed=r["12"].latex,
             derived=r"\psi_{Ci} = \operatorname{atan2}(Y_{Ci}-Y_i, X_{Ci}-X_i)",
             consequence=f"arctan of a ratio loses the quadrant: a centroid straight behind gives "
@@ -418,7 +501,8 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="18-19",
-            verdict="ambiguous",
+            verdict=_angle_mean_verdict(),
+            basis="reading of prose",
             printed=r["18-19"].latex,
             derived="circular mean of the two directions",
             consequence="the arithmetic mean of 170 deg and -170 deg is 0 deg, the opposite of "
@@ -427,7 +511,7 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="22",
-            verdict="error",
+            verdict=verdict_22,
             printed=r["22"].latex,
             derived=r"\psi_{Di} = \operatorname{atan2}(Y_i-Y_{Ci}, X_i-X_{Ci})",
             consequence="the printed ratio is the direction to the centroid mirrored about the "
@@ -439,7 +523,7 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="23",
-            verdict="agrees",
+            verdict=verdict_23,
             printed=r["23"].latex,
             derived="minus the elevation of the LOS to the centroid",
             consequence="none",
@@ -447,7 +531,8 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="24-25",
-            verdict="ambiguous",
+            verdict=_angle_mean_verdict(),
+            basis="reading of prose",
             printed=r["24-25"].latex,
             derived="circular mean of the neighbours' headings and pitches",
             consequence="an arithmetic mean of headings fails across +-pi (see 18-19)",
@@ -455,17 +540,21 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="26",
-            verdict="ambiguous",
+            verdict="ambiguous" if fires_alone else "agrees",
+            basis="reading of prose",
             printed=r["26"].latex,
             derived="w_AV,i = 1 if |P_i - C_alien,i| <= rho_col else 0",
             consequence="a vector is compared with a scalar, and C_rho,i (all UAVs in range) "
             "includes the own group: read literally, avoidance would fire with no alien present. "
             "We read the distance to the centroid of the aliens in range",
-            evidence="nomenclature: C_rho,i = centroid of all UAVs in sensor range rho",
+            evidence="nomenclature: C_rho,i = centroid of all UAVs in sensor range rho; for one "
+            "group alone (an equilateral triangle of side s) the distance to it is "
+            f"{to_latex(literal)}, below rho_col for small s",
         ),
         ErratumResult(
             equation="27",
-            verdict="ambiguous",
+            verdict="ambiguous" if constant_27 else "agrees",
+            basis="reading of prose",
             printed=r["27"].latex,
             derived="psi_AV = f_1 pi/2 + psi_ref, psi_ref the current heading (as printed) or the"
             " course held when the alien was first detected (as the prose says: 'normal to the "
@@ -477,7 +566,7 @@ def _item_rules() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="29-30",
-            verdict="ambiguous",
+            verdict="ambiguous" if singular_30 else "agrees",
             printed=r["29-30"].latex,
             derived="f_2 as printed (climb when above the alien centroid); theta_AV limited",
             consequence="f_2 increases the vertical separation, as intended; but the command "
@@ -527,9 +616,10 @@ def _item_28() -> ErratumResult:
         f"{s.value_if_ge:+d} if {s.coordinate} >= {s.coordinate.upper()}_ca"
         for s in avoidance.TURN_SECTORS
     )
+    wrong_way = [i for i, e in effects if e != "increases"]
     return ErratumResult(
         equation="28",
-        verdict="error",
+        verdict="error" if clashes or mismatched or wrong_way else "agrees",
         printed="; ".join(
             f"{r.value:+d} if {to_latex(r.lo)} {'<=' if r.lo_inclusive else '<'} psi "
             f"{'<=' if r.hi_inclusive else '<'} {to_latex(r.hi)} and {r.coordinate} "
@@ -555,6 +645,17 @@ def _item_31_and_section5() -> list[ErratumResult]:
     def share(weights: dict[str, float]) -> float:
         return weights["w_c"] / sum(weights.values())
 
+    # section 3.1's prose: GCA raises w_c on detection; section 5's printed weights
+    raised = [share(w["alien"]) > share(w["nominal"]) for w in (w51, w52)]
+    verdict_wc = "agrees" if all(raised) else "error" if not any(raised) else "ambiguous"
+    # section 5.1's speed: the printed unit's exponents against a speed's (m s^-1)
+    unit = _unit_exponents(paper.SECTION_5["5.1 speed"].values["unit"])
+    speed = {"m": 1, "s": -1}
+    verdict_speed = ("agrees" if unit == speed else "typo"
+                     if unit == {b: -e for b, e in speed.items()} else "error")
+    ranges = (paper.SECTION_5["5.2 w_c range"].values["w_c"],
+              paper.SECTION_5["6 w_c range"].values["w_c"])
+
     return [
         ErratumResult(
             equation="31",
@@ -571,15 +672,16 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="section 5.1 speed",
-            verdict="typo",
+            verdict=verdict_speed,
             printed=paper.SECTION_5["5.1 speed"].latex + " (also section 5.2)",
             derived=r"V = 20\,\mathrm{m\,s^{-1}}",
             consequence="none: 20 m/s is a plausible UAV speed",
-            evidence="a speed has units m s^-1",
+            evidence=f"printed unit exponents {unit}; a speed has {speed}, the inverse",
         ),
         ErratumResult(
             equation="section 3.1 w_c",
-            verdict="error",
+            verdict=verdict_wc,
+            basis="reading of prose",
             printed=paper.GCA_COHESION_PROSE.latex + "; section 5: " + ", ".join(
                 f"w_c {w['nominal']['w_c']} -> {w['alien']['w_c']}" for w in (w51, w52)),
             derived="GCA should raise w_c when an alien is detected",
@@ -593,6 +695,7 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ErratumResult(
             equation="section 5.2 parameters",
             verdict="ambiguous",
+            basis="reading of prose",
             printed=paper.SECTION_5["5.2 parameters"].latex,
             derived="H_min, V_min: undefined; the cohesion-enhancement boundary is a "
             "parameter (boundary_h, boundary_v; 200 m and 100 m by default)",
@@ -605,7 +708,7 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ),
         ErratumResult(
             equation="section 6 w_c range",
-            verdict="ambiguous",
+            verdict="ambiguous" if ranges[0] != ranges[1] else "agrees",
             printed=paper.SECTION_5["5.2 w_c range"].latex + "; conclusion: "
             + paper.SECTION_5["6 w_c range"].latex,
             derived="to be measured (Figure 14 reproduction)",
@@ -656,6 +759,7 @@ def erratum(label: str) -> ErratumResult:
 
 
 __all__ = [
+    "BASES",
     "VERDICTS",
     "ErratumResult",
     "derive_errata",

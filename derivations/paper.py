@@ -16,6 +16,13 @@ import sympy as sp
 
 from swarmstab.derivations.symbols import V1, V2, R, V, k, n, psi, psi1, psi2, theta, theta1, theta2
 
+# The section 2-3 rules' printed coordinates: UAV i at (X_i, Y_i, Z_i), the centroid it
+# refers to at (X_C, Y_C, Z_C); the sums of (55) over the n - 1 other UAVs, indexed by j.
+X_i, Y_i, Z_i, X_C, Y_C, Z_C = sp.symbols("X_i Y_i Z_i X_C Y_C Z_C", real=True)
+_j = sp.Symbol("j", integer=True, positive=True)
+theta_j = sp.IndexedBase("theta", real=True)
+theta_CC = sp.IndexedBase("theta_CC", real=True)
+
 
 @dataclass(frozen=True)
 class PrintedItem:
@@ -179,6 +186,10 @@ NUAV: dict[str, PrintedItem] = {
         "55",
         r"\eta_{CVi} = \frac{1}{n-1}\sum_{j\ne i} -k(\theta_j-\theta_{CCj}) = \frac{k}{n-1}"
         r"\left\{-\sum\theta_j - \sum\theta_{CCj}\right\}",
+        # (left side as printed, right side as printed), sums over the n - 1 others
+        (sp.Sum(-k * (theta_j[_j] - theta_CC[_j]), (_j, 1, n - 1)) / (n - 1),
+         k / (n - 1) * (-sp.Sum(theta_j[_j], (_j, 1, n - 1))
+                        - sp.Sum(theta_CC[_j], (_j, 1, n - 1)))),
     ),
     "57": PrintedItem(
         "57",
@@ -214,12 +225,15 @@ ALTITUDE_61 = PrintedItem(
 # --- section 2 and 3: rules and avoidance -----------------------------------------------------
 RULES: dict[str, PrintedItem] = {
     "9": PrintedItem("9", r"\Delta\theta = \theta_{\rm reg} - \theta"),
-    "12": PrintedItem("12", r"\psi_{Ci} = \arctan\left(\frac{Y_{Ci}-Y_i}{X_{Ci}-X_i}\right)"),
+    "12": PrintedItem("12", r"\psi_{Ci} = \arctan\left(\frac{Y_{Ci}-Y_i}{X_{Ci}-X_i}\right)",
+                      sp.atan((Y_C - Y_i) / (X_C - X_i))),
     "18-19": PrintedItem("18-19", r"\psi_{Fi} = \frac{\psi_{Ri}+\psi_{Ni}}{2},\ "
                                   r"\theta_{Fi} = \frac{\theta_{Ri}+\theta_{Ni}}{2}"),
-    "22": PrintedItem("22", r"\psi_{Di} = \arctan\left\{\frac{Y_i-Y_{Ci}}{X_{Ci}-X_i}\right\}"),
+    "22": PrintedItem("22", r"\psi_{Di} = \arctan\left\{\frac{Y_i-Y_{Ci}}{X_{Ci}-X_i}\right\}",
+                      sp.atan((Y_i - Y_C) / (X_C - X_i))),
     "23": PrintedItem("23", r"\theta_{Di} = \arctan\left\{\frac{Z_i-Z_{Ci}}"
-                            r"{\sqrt{(Y_{Ci}-Y_i)^2+(X_{Ci}-X_i)^2}}\right\}"),
+                            r"{\sqrt{(Y_{Ci}-Y_i)^2+(X_{Ci}-X_i)^2}}\right\}",
+                      sp.atan((Z_i - Z_C) / sp.sqrt((Y_C - Y_i)**2 + (X_C - X_i)**2))),
     "24-25": PrintedItem("24-25", r"\psi_{ALi} = \frac{1}{n_i}\sum_j\psi_j,\ "
                                   r"\theta_{ALi} = \frac{1}{n_i}\sum_j\theta_j"),
     "26": PrintedItem("26", r"w_{AVi} = 1 \text{ if } (P_i - C_{\rho,i}) \le \rho_{col},"

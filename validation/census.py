@@ -35,6 +35,17 @@ def wilson(successes: int, total: int, z: float = 1.96) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def majority(low: float, high: float, threshold: float = 0.5) -> bool | None:
+    """Whether a fraction is above ``threshold``, judged by its interval ``[low, high]``:
+    ``True`` when the whole interval lies above it, ``False`` when the whole interval lies
+    below it, ``None`` (inconclusive) when the interval straddles it."""
+    if low > threshold:
+        return True
+    if high < threshold:
+        return False
+    return None
+
+
 def run_census(n_uavs: int, dims: int, seeds: int, horizon: float, V: float = 20.0,
                gain: float = 1.0) -> list[Row]:
     """Simulate ``seeds`` runs of n UAVs as one batch and count the outcomes."""

@@ -9,23 +9,21 @@ import numpy as np
 from scipy.linalg import expm
 
 from swarmstab.stability import compiled
-from swarmstab.stability.linear import STATE_NAMES, eigen_locus
+from swarmstab.stability.linear import STATE_NAMES
 from swarmstab.stability.plotting import plot_loci, plot_overlay, plot_pole_map
 from swarmstab.support.outputs import write_atomic
-from swarmstab.validation import eigen_fit
+from swarmstab.validation import eigen_fit, loci
 from swarmstab.validation.pair import pair_relative_trajectory
 from swarmstab.validation.plots import plot_census, plot_convergence, plot_radius
 
 #: The parameter grids of the eigenvalue loci (low, high, points): the one definition, read by
 #: ``validate eigen``'s figures and the report's.
-LOCUS_GRIDS = {"k": (0.2, 3.0, 15), "V2": (5.0, 60.0, 23), "eta_max": (0.2, 3.0, 15)}
 
 
 def eigen_loci(V: float = 20.0, k: float = 1.0) -> dict[str, list]:
-    """The two-UAV eigenvalue loci along k, V2 and eta_max (:data:`LOCUS_GRIDS`) at (V, k)."""
-    return {name: eigen_locus(name, np.linspace(lo, hi, n), V=V,
-                              **({} if name == "k" else {"k": k}))
-            for name, (lo, hi, n) in LOCUS_GRIDS.items()}
+    """The two-UAV eigenvalue loci along k, V2 and eta_max
+    (:data:`~swarmstab.validation.loci.LOCUS_GRIDS`) at (V, k)."""
+    return loci.loci([r for name in loci.LOCUS_GRIDS for r in loci.locus_rows(name, V, k)])
 
 
 def _figure_dir(out: Path) -> Path:

@@ -49,6 +49,10 @@ MOVING = ("limit cycle", "several radii")
 COLLISION_RADIUS = 10.0
 
 
+#: Samples of an orbit's stored path (:func:`orbit_path`).
+PATH_SAMPLES = 240
+
+
 def census_run(n: int, V: float, k: float, seed: int, dims: int, horizon: float = HORIZON,
                record_every: int = 2):
     """One run of the census recipe (cohesion alone, random start) with ``seed``; the spread
@@ -86,6 +90,20 @@ def simulator_deviation(orbit: orbits.OrbitResult, periods: int = 10, dt: float 
         d_ref = orbits.distances(ref.y[:, f], n)
         worst = max(worst, float(np.max(np.abs(d_sim - d_ref))))
     return worst
+
+
+def orbit_path(orbit: orbits.OrbitResult, samples: int = PATH_SAMPLES) -> dict[str, list]:
+    """The orbit's UAV positions over one period of its pair distances (``distance_period``,
+    after which the shape returns up to a rotation and a translation), at ``samples`` evenly
+    spaced times, for its figure: ``t`` (s), ``x`` and ``y`` (m, one list per time)."""
+    n = orbit.n
+    t = np.linspace(0.0, orbit.distance_period, samples)
+    sol = orbits.flow(np.array(orbit.x0), orbit.distance_period, n, orbit.speed, orbit.gain,
+                      variational=False, t_eval=t)
+    positions = [orbits.unpack(sol.y[:, i], n)[0] for i in range(sol.y.shape[1])]
+    return {"t": [round(float(v), 4) for v in sol.t],
+            "x": [[round(float(v), 3) for v in P[:, 0]] for P in positions],
+            "y": [[round(float(v), 3) for v in P[:, 1]] for P in positions]}
 
 
 def scaling_check(orbit: orbits.OrbitResult) -> dict[str, float]:
@@ -200,6 +218,7 @@ def orbit_case(n: int, V: float, k: float, seed: int | None, dims: int = 2,
             ": " + "; ".join(tried)
         return [row]
     d = orbit.as_dict()
+    d["path"] = orbit_path(orbit)
     d["simulator_deviation_m"] = simulator_deviation(orbit)
     d["scaling_mismatch"] = scaling_check(orbit)
     d["within_collision_radius"] = orbit.min_distance < COLLISION_RADIUS

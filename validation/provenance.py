@@ -47,6 +47,7 @@ def _path_of(module: str) -> Path | None:
     return None
 
 
+@functools.cache
 def _imports(path: Path) -> set[str]:
     """Every ``swarmstab`` module that ``path`` imports anywhere in its body, or names as a
     string."""

@@ -38,6 +38,21 @@ MAX_EXTENSION = 4  # an unsettled run is continued, a horizon at a time, up to 4
 SPREAD, SPACING = 300.0, 20.0
 SETTLE_RADIUS, SETTLE_ALTITUDE, SETTLE_PITCH = 0.01, 1.0, 1e-3
 MERGE_DISTANCE = 5.0
+#: The outcome classes of :func:`classify`, with their definitions (the report prints them).
+OUTCOMES = {
+    "single circle": "settled on one circle (radius variation below 1 %, altitude spread "
+                     "below 1 m, |pitch| below 0.001 rad over the last 20 % of the run), every "
+                     "UAV's radius within 2 % of the mean and no two UAVs closer than 5 m",
+    "merged circle": "settled on one circle, but some UAVs fly on top of each other (closer "
+                     "than 5 m)",
+    "several radii": "settled, but the UAVs' radii differ by more than 2 %",
+    "limit cycle": "not settled: the circle radius oscillates by the same amount in both "
+                   "halves of the final window (a periodic, non-circular motion)",
+    "unsettled": "not settled, and the oscillation is still changing after four horizons "
+                 "(a transient)",
+}
+#: The classes that settle on one circle, where the measured radius is compared with (61).
+ON_ONE_CIRCLE = ("single circle", "merged circle")
 
 
 #: Columns of ``swarmstab validate radius`` as text: (header with unit, row key).
@@ -61,15 +76,8 @@ def predicted_radius(V: float, gain: float, weight: float, eta_max: float | None
 
 
 def classify(window: np.ndarray) -> tuple[str, dict[str, float]]:
-    """Outcome of a run from its final window of states ``(T, N, 5)``.
-
-    ``single circle``: settled, every UAV's radius within 2 % of the mean, no two UAVs closer
-    than 5 m. ``merged circle``: settled on one circle but some UAVs fly on top of each other
-    (closer than 5 m). ``several radii``: settled but the UAVs' radii differ by more than 2 %.
-    ``limit cycle``: the settling criterion fails by the same amount in both halves of the
-    window (the circle radius oscillates without decaying: a periodic, non-circular motion).
-    ``unsettled``: the criterion fails and the oscillation is still changing (a transient).
-    """
+    """Outcome of a run from its final window of states ``(T, N, 5)``: one of
+    :data:`OUTCOMES` (defined there)."""
     P = window[..., :3]
     c = P.mean(axis=1, keepdims=True)
     r = np.hypot(P[..., 0] - c[..., 0], P[..., 1] - c[..., 1])  # (T, N)
@@ -141,7 +149,7 @@ def run_case(n_uavs: int, V: float, gain: float, weight: float, eta_max: float |
         "max_pitch": metrics["max_pitch"], "eta_H": eta_h,
         "predicted_eta_H": min(gain * weight * math.pi / 2, eta_max or math.inf),
         "c_max": float(np.max(np.linalg.norm(P - c, axis=1))),
-        "outcome": outcome, "settled": outcome != "unsettled",
+        "outcome": outcome, "settled": outcome in ON_ONE_CIRCLE,
         "settling_criterion": f"radius variation < {SETTLE_RADIUS:g}, altitude spread < "
                               f"{SETTLE_ALTITUDE:g} m, |pitch| < {SETTLE_PITCH:g} rad over the "
                               f"last {WINDOW:.0%} of the run",

@@ -96,17 +96,19 @@ def score_configuration(levels: dict[str, int], quick: bool = False) -> list[Row
                                            readings=levels)]
     claims = reproduce.claims_summary({"table2": t2, "sensor-range": sr, "fig14": f14})
     shows = [r for case in size.showcase for r in reproduce.encounter_case(case, levels)]
-    items: dict[str, bool] = {}
-    items.update({f"table1 Z_D={r['z_offset']:g} scheme {r['scheme']}": bool(r["agree"])
+    # each item True (agrees), False (differs) or None (inconclusive: an interval straddles
+    # its threshold); only True counts as agreement
+    items: dict[str, bool | None] = {}
+    items.update({f"table1 Z_D={r['z_offset']:g} scheme {r['scheme']}": r["agree"]
                   for r in t1})
-    items.update({f"table2 {r['method']} sigma={r['sigma']:g}": bool(r["agree_within"])
+    items.update({f"table2 {r['method']} sigma={r['sigma']:g}": r["agree_within"]
                   for r in t2})
-    items.update({f"claim {c['claim']}": bool(c["holds"]) for c in claims})
-    items.update({f"figure {r['case']}": bool(r["agree"]) for r in shows})
+    items.update({f"claim {c['claim']}": c["holds"] for c in claims})
+    items.update({f"figure {r['case']}": r["agree"] for r in shows})
     gca0 = [r for r in t2 if r["method"] == "GCA" and r["sigma"] == 0.0]
 
-    def frac(flags: Sequence[bool]) -> float:
-        return sum(flags) / len(flags) if flags else math.nan
+    def frac(flags: Sequence[bool | None]) -> float:
+        return sum(f is True for f in flags) / len(flags) if flags else math.nan
 
     row: Row = {
         "config": config_key(levels), "levels": {f.name: levels.get(f.name, 0) for f in FACTORS},
@@ -118,7 +120,9 @@ def score_configuration(levels: dict[str, int], quick: bool = False) -> list[Row
         "showcase_agree": frac([r["agree"] for r in shows]),
         "d_min_within": gca0[0]["median_d_min_within"] if gca0 else None,
         "agreement": frac(list(items.values())),
-        "agree_count": sum(items.values()), "items_count": len(items), "items": items,
+        "agree_count": sum(v is True for v in items.values()),
+        "inconclusive_count": sum(v is None for v in items.values()),
+        "items_count": len(items), "items": items,
         "table1": [{k: r[k] for k in ("z_offset", "scheme", "ours", "paper", "agree",
                                        "fraction_paper_outcome", "ci_low_paper_outcome",
                                        "ci_high_paper_outcome")} for r in t1],
@@ -128,7 +132,8 @@ def score_configuration(levels: dict[str, int], quick: bool = False) -> list[Row
                                        "ci_low", "ci_high", "median_d_min_within")}
                    for r in t2],
         "claims": [{k: c[k] for k in ("claim", "measured", "holds")} for c in claims],
-        "showcase": [{k: r[k] for k in ("case", "expected", "ours", "agree", "d_min_within")}
+        "showcase": [{k: r[k] for k in ("case", "expected", "ours", "agree", "agree_outcome",
+                                         "collisions_within", "d_min_within")}
                      for r in shows],
         "seeds": n, "horizon": T,
     }

@@ -331,6 +331,10 @@ def _entries() -> dict[str, Experiment]:
                    in_all=False, options=("budget", "factors"), runs_own_sweep=True),
         Experiment("neutral", "report", "orbits", "the neutral direction of the orbits",
                    _neutral_tasks),
+        Experiment("derivation", "report", "derived", "the derivation's expressions and "
+                   "errata items, for the report", lambda size: _module("derived").tasks()),
+        Experiment("loci", "report", "loci", "the two-UAV eigenvalue loci, for the report",
+                   lambda size: _module("loci").tasks()),
     ]
     return {e.name: e for e in table}
 

@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 
 from swarmstab.stability.scenario import GROUP_SIZE, PRESETS, Scenario, Weights
-from swarmstab.stability.simulate import simulate
+from swarmstab.stability.simulate import SimulationResult, simulate
 from swarmstab.validation import paper_data
-from swarmstab.validation.census import wilson
+from swarmstab.validation.census import majority, wilson
 from swarmstab.validation.outcomes import (
     D_SAFE,
     STRUCTURE_RADIUS,
@@ -55,7 +55,10 @@ def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: flo
     ``backend``, :func:`~swarmstab.stability.simulate.simulate`'s).
 
     ``ours`` is the most frequent class over the seeds; a tie goes to the worse outcome
-    (C before CA before GCA). ``boundary`` overrides the cohesion-enhancement boundary
+    (C before CA before GCA). ``agree`` is judged on the interval of the paper's class: ``True``
+    when its 95 % interval lies above one half (most runs end as the paper says), ``False``
+    when it lies below, ``None`` (inconclusive) when it straddles one half. Every class carries
+    its fraction and interval (``fraction_C``, ``ci_low_C``, ``ci_high_C``, ...). ``boundary`` overrides the cohesion-enhancement boundary
     ``(horizontal, vertical)``; ``readings`` applies a configuration of the readings audit
     (its structure radius, if it sets one, replaces ``structure_radius``).
     """
@@ -73,9 +76,13 @@ def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: flo
     ours = max(CLASSES, key=lambda c: (frac[c], -CLASSES.index(c)))
     paper = paper_data.table1()[(float(z_offset), scheme)]
     lo, hi = wilson(labels.count(paper), seeds)
+    intervals = {f"ci_{side}_{c}": bound for c in CLASSES
+                 for side, bound in zip(("low", "high"), wilson(labels.count(c), seeds),
+                                        strict=True)}
     return [{"z_offset": z_offset, "scheme": scheme, "scheme_name": SCHEMES[scheme],
-             "ours": ours, "paper": paper, "agree": ours == paper,
+             "ours": ours, "paper": paper, "agree": majority(lo, hi),
              "fraction_C": frac["C"], "fraction_CA": frac["CA"], "fraction_GCA": frac["GCA"],
+             **intervals,
              "fraction_paper_outcome": labels.count(paper) / seeds,
              "ci_low_paper_outcome": lo, "ci_high_paper_outcome": hi,
              "seeds": seeds, "first_seed": 0, "horizon": horizon, "gain": sc.k,
@@ -88,7 +95,11 @@ def table2_cell(method: str, sigma: float, seeds: int, horizon: float,
     """One cell of Table 2: GCA (``gca-3d``) or ICA (``ica-3d``) at noise ``sigma``, judged by
     both readings of its D_min (:func:`~swarmstab.validation.outcomes.table2_success`): the
     paper's, the smallest distance between two UAVs of one group (``*_within``), and the
-    smallest distance between UAVs of different groups (the columns without a suffix)."""
+    smallest distance between UAVs of different groups (the columns without a suffix).
+
+    ``ours`` is ``Yes`` when the 95 % interval of the success fraction lies above one half,
+    ``No`` when it lies below, ``inconclusive`` when it straddles one half; ``agree`` is then
+    ``None``."""
     sc = configure(replace(PRESETS["gca-3d" if method == "GCA" else "ica-3d"], sigma=sigma,
                            horizon=horizon), readings)
     result = simulate(sc, seeds=list(range(seeds)), backend=backend)
@@ -99,10 +110,11 @@ def table2_cell(method: str, sigma: float, seeds: int, horizon: float,
         ok = [table2_success(float(d_min[b]), result.series["c_max"][b], sc.rho)
               for b in range(seeds)]
         lo, hi = wilson(sum(ok), seeds)
-        ours = sum(ok) / seeds >= 0.5
+        ours = majority(lo, hi)
         row.update({f"success_fraction{suffix}": sum(ok) / seeds, f"ci_low{suffix}": lo,
-                    f"ci_high{suffix}": hi, f"ours{suffix}": "Yes" if ours else "No",
-                    f"agree{suffix}": ours == paper})
+                    f"ci_high{suffix}": hi,
+                    f"ours{suffix}": {True: "Yes", False: "No", None: "inconclusive"}[ours],
+                    f"agree{suffix}": None if ours is None else ours == paper})
     fin = within[np.isfinite(within)]
     row.update({"paper": "Yes" if paper else "No", "collision_free_fraction":
                 float(np.mean(result.collisions_between == 0)),
@@ -115,7 +127,9 @@ def table2_cell(method: str, sigma: float, seeds: int, horizon: float,
 def fig14_point(w_c: float, w_d: float, w_h: float, seeds: int, horizon: float,
                 readings: Levels = None) -> list[Row]:
     """Flock size (mean distance to the centroid, averaged over the second half of the run)
-    of one group of the section 5.2 setting without aliens."""
+    of one group of the section 5.2 setting without aliens: its mean and standard deviation
+    over the seeds, and every seed's value (``flock_sizes``, in seed order), since the
+    distribution can be bimodal (a flock that holds together, or one that splits)."""
     base = configure(PRESETS["gca-3d"], readings)
     sc = replace(base, avoidance="none", groups=(base.groups[0],), horizon=horizon,
                  weights=Weights(w_c=w_c, w_d=w_d, w_h=w_h, w_f=base.weights.w_f, w_a=0.0))
@@ -123,7 +137,8 @@ def fig14_point(w_c: float, w_d: float, w_h: float, seeds: int, horizon: float,
     half = result.times >= horizon / 2
     size = result.series["flock_size"][:, half, 0].mean(axis=1)
     return [{"w_c": w_c, "w_d": w_d, "w_h": w_h, "flock_size": float(size.mean()),
-             "flock_size_std": float(size.std()), "c_max": float(
+             "flock_size_std": float(size.std()),
+             "flock_sizes": [float(v) for v in size], "c_max": float(
                  result.series["c_max"][:, half, 0].max(axis=1).mean()),
              "seeds": seeds, "first_seed": 0, "horizon": horizon}]
 
@@ -230,7 +245,10 @@ def encounter_case(case: str, readings: Levels = None) -> list[Row]:
 
     Outcomes: the Table 1 classes C / CA / GCA for the GCA figures; ``avoided`` (no pair of
     different groups within the collision radius) or ``not avoided`` for the ICA figures; the
-    settled-state class of the radius validation for the cohesion figure.
+    settled-state class of the radius validation for the cohesion figure. ``agree_outcome``
+    compares the outcome alone; ``agree`` also asks for no collision within a group (pairs of
+    one group within the collision radius), which the paper claims for every figure ("a non-zero
+    D_min ensures no collision within the group").
     """
     from swarmstab.validation.radius import classify
 
@@ -247,13 +265,38 @@ def encounter_case(case: str, readings: Levels = None) -> list[Row]:
         ours = table1_outcomes(result, configured_radius(readings))[0]
     within = [v for v in s["d_min_within"] if v is not None]
     return [{"case": case, "figure": paper["figure"], "expected": paper["expected"],
-             "ours": ours, "agree": ours == paper["expected"],
+             "ours": ours, "agree_outcome": ours == paper["expected"],
+             "agree": ours == paper["expected"] and s["collisions_within"] == 0,
              "d_min_within": min(within) if within else None,
              "d_min_between": s["d_min_between"],
              "closest_between": s["min_separation_between"], "c_max": max(s["c_max"]),
              "collisions_within": s["collisions_within"],
              "collisions_between": s["collisions_between"], "seed": sc.seed,
-             "horizon": sc.horizon, "scenario": sc.name}]
+             "horizon": sc.horizon, "scenario": sc.name, "track": track(result)}]
+
+
+def _finite_or_none(a: np.ndarray) -> list:
+    """``a`` as nested lists, with ``None`` where it is not finite (no pair within a group of
+    one, or no second group)."""
+    if a.ndim == 0:
+        return None if not np.isfinite(a) else float(a)  # type: ignore[return-value]
+    return [_finite_or_none(v) for v in a]
+
+
+def track(result: SimulationResult, run: int = 0) -> dict[str, Any]:
+    """What a trajectory figure draws of one run, as plain lists (the report draws from the
+    stored row and simulates nothing): ``times`` (s); ``positions`` (m, frame x UAV x
+    coordinate, to the centimetre); the final ``heading`` and ``pitch`` (rad) of each UAV; its
+    ``group`` indices; the per-group ``c_max`` and ``d_min_within`` and the ``d_min_between``
+    series (m, frame-major)."""
+    S = result.states[run]
+    series = {name: _finite_or_none(np.round(result.series[name][run], 3))
+              for name in ("c_max", "d_min_within", "d_min_between")}
+    return {"times": result.times.tolist(),
+            "positions": np.round(S[:, :, :result.scenario.dims], 2).tolist(),
+            "heading": np.round(S[-1, :, 3], 5).tolist(),
+            "pitch": np.round(S[-1, :, 4], 5).tolist(),
+            "group": result.group.tolist(), **series}
 
 
 NAMES = ("table1", "table2", "fig14", "sensor-range", "sensitivity", "encounters")
@@ -301,12 +344,24 @@ def side_by_side(name: str, rows: list[Row]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _works_up_to(rows: list[Row], claimed: float) -> bool | None:
+    """Whether the within-group success of Table 2 rows (sorted by sigma) holds up to
+    ``claimed`` and fails beyond it: ``False`` when one row contradicts, ``None`` when no row
+    contradicts but some row is inconclusive."""
+    wanted = ["Yes" if r["sigma"] <= claimed else "No" for r in rows]
+    found = [r["ours_within"] for r in rows]
+    if any(f != w and f != "inconclusive" for f, w in zip(found, wanted, strict=True)):
+        return False
+    return None if "inconclusive" in found else True
+
+
 def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
     """Which of the prose claims (``validation/data/claims.csv``) hold in our runs.
 
     Each row: ``claim`` (id), ``source`` (the claim's text and where it is printed),
     ``measured`` and its 95 % interval ``interval`` where one exists, ``criterion`` and
-    ``holds``.
+    ``holds``: ``True``, ``False``, or ``None`` (inconclusive) when the claim is judged on a
+    fraction whose 95 % interval straddles its threshold.
     """
     claims = paper_data.claims()
     out: list[Row] = []
@@ -321,10 +376,12 @@ def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
         r = success(method, rho)
         if r is not None:
             f = float(r["success_fraction"])
+            above = majority(r["ci_low"], r["ci_high"])
             out.append({"claim": cid, "source": claims[cid]["source"], "measured": f,
                         "interval": [r["ci_low"], r["ci_high"]], "seeds": r["seeds"],
-                        "holds": bool((f >= 0.5) == want), "criterion": f"success fraction at "
-                        f"rho = {rho:g} m {'>=' if want else '<'} 0.5"})
+                        "holds": None if above is None else above == want,
+                        "criterion": f"success fraction at rho = {rho:g} m "
+                        f"{'above' if want else 'below'} 0.5 (its 95 % interval)"})
     t2 = results.get("table2", [])
     for cid, method in (("gca-noise", "GCA"), ("ica-noise", "ICA")):
         rows = sorted((r for r in t2 if r["method"] == method), key=lambda r: r["sigma"])
@@ -333,10 +390,12 @@ def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
             between = max([r["sigma"] for r in rows if r["ours"] == "Yes"], default=None)
             out.append({"claim": cid, "source": claims[cid]["source"], "measured": limit,
                         "interval": None, "seeds": rows[0]["seeds"],
-                        "holds": limit == float(claims[cid]["value"]),
-                        "criterion": "largest sigma (m) with success fraction >= 0.5, D_min "
-                        "within a group (the paper's definition); by the between-group D_min "
-                        f"it is {between}"})
+                        "holds": _works_up_to(rows, float(claims[cid]["value"])),
+                        "criterion": "success (95 % interval above 0.5) up to the claimed sigma "
+                        "and failure (below 0.5) beyond it, D_min within a group (the paper's "
+                        "definition); inconclusive where an interval straddles 0.5 and none "
+                        "contradicts. Largest sigma (m) with success by the between-group "
+                        f"D_min: {between}"})
     gca = sorted((r for r in t2 if r["method"] == "GCA"), key=lambda r: r["sigma"])
     if gca:
         above = [r["sigma"] for r in gca if (r["median_d_min_within"] or 0.0) > D_SAFE]

@@ -81,3 +81,68 @@ def test_prose_turn_rule_increases_separation_everywhere(heading, dx, dy):
 
 def test_pitch_rule_climbs_above():
     assert avoidance.pitch_direction(5.0) == 1 and avoidance.pitch_direction(-5.0) == -1
+
+
+def _item(items, label):
+    return next(e for e in items if e.equation == label)
+
+
+def test_computed_verdicts_follow_the_printed_facts(monkeypatch):
+    """Each computed verdict flips when the printed fact it rests on is replaced by the
+    derived one (the builders run on the patched paper data, outside the store)."""
+    from swarmstab.derivations import errata
+
+    P = paper
+    monkeypatch.setitem(P.RULES, "22", P.PrintedItem(
+        "22", "corrected", sp.atan((P.Y_i - P.Y_C) / (P.X_i - P.X_C))))
+    monkeypatch.setitem(P.RULES, "23", P.PrintedItem(
+        "23", "sign flipped", sp.atan((P.Z_C - P.Z_i) / sp.sqrt((P.X_C - P.X_i)**2
+                                                              + (P.Y_C - P.Y_i)**2))))
+    monkeypatch.setitem(P.RULES, "12", P.PrintedItem(
+        "12", "atan2", sp.atan2(P.Y_C - P.Y_i, P.X_C - P.X_i)))
+    rules = errata._item_rules()
+    assert _item(rules, "22").verdict == "agrees"
+    assert _item(rules, "23").verdict == "error"
+    assert _item(rules, "12").verdict == "agrees"
+
+    lhs, _ = P.NUAV["55"].expr
+    j = sp.Symbol("j", integer=True, positive=True)
+    corrected = k / (P.n - 1) * (-sp.Sum(P.theta_j[j], (j, 1, P.n - 1))
+                                 + sp.Sum(P.theta_CC[j], (j, 1, P.n - 1)))
+    monkeypatch.setitem(P.NUAV, "55", P.PrintedItem("55", "corrected", (lhs, corrected)))
+    assert _item(errata._item_nuav(), "55").verdict == "agrees"
+
+    section5 = dict(P.SECTION_5)
+    section5["5.1 speed"] = P.PrintedItem("section 5.1 speed", "V = 20 m/s",
+                                          values={"V": 20, "unit": "m s^-1"})
+    raised = {"nominal": {"w_c": 0.25, "w_h": 0.7}, "alien": {"w_c": 0.5, "w_h": 0.35}}
+    section5["5.1 weights"] = P.PrintedItem("w", "w", values=raised)
+    section5["5.2 weights"] = P.PrintedItem("w", "w", values=raised)
+    monkeypatch.setattr(P, "SECTION_5", section5)
+    items = errata._item_31_and_section5()
+    assert _item(items, "section 5.1 speed").verdict == "agrees"
+    assert _item(items, "section 3.1 w_c").verdict == "agrees"
+
+
+def test_reduction_verdicts_against_plane_geometry():
+    """Independent of the SymPy checks: three UAVs on a unit circle, 120 degrees apart. The
+    mean distance to the others (the printed (44)) is sqrt(3); the distance to their
+    centroid is 3/2; the centroid of the others moves at V/2 (the printed (54) assumes V)."""
+    p = [np.array([np.cos(a), np.sin(a)]) for a in 2 * np.pi * np.arange(3) / 3]
+    mean = (np.linalg.norm(p[1] - p[0]) + np.linalg.norm(p[2] - p[0])) / 2
+    true = np.linalg.norm((p[1] + p[2]) / 2 - p[0])
+    v = [np.array([-np.sin(a), np.cos(a)]) for a in 2 * np.pi * np.arange(3) / 3]
+    leader = np.linalg.norm((v[1] + v[2]) / 2)
+    assert mean == pytest.approx(np.sqrt(3)) and true == pytest.approx(1.5)
+    assert leader == pytest.approx(0.5)
+    assert erratum("44-46").verdict == "error" and erratum("54").verdict == "error"
+
+
+def test_every_item_says_what_it_rests_on():
+    from swarmstab.derivations.errata import BASES
+
+    items = derive_errata()
+    assert {e.basis for e in items} <= set(BASES)
+    # the prose readings are labelled as such
+    assert erratum("26").basis == "reading of prose"
+    assert erratum("22").basis == "computation"

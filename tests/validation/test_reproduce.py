@@ -88,6 +88,10 @@ def test_reduced_table1_cell():
     assert row["paper"] == paper_data.table1()[(25.0, 3)]
     assert (row["ci_low_paper_outcome"], row["ci_high_paper_outcome"]) == \
         wilson(labels.count(row["paper"]), seeds)
+    for cls in ("C", "CA", "GCA"):
+        assert (row[f"ci_low_{cls}"], row[f"ci_high_{cls}"]) == wilson(labels.count(cls), seeds)
+    lo, hi = wilson(labels.count(row["paper"]), seeds)
+    assert row["agree"] == (True if lo > 0.5 else False if hi < 0.5 else None)
 
 
 def test_reduced_table2_cell():
@@ -104,7 +108,13 @@ def test_reduced_table2_cell():
     assert t2["success_fraction"] == sum(between) / seeds
     assert t2["success_fraction_within"] == sum(within) / seeds
     assert t2["paper"] == ("Yes" if paper_data.table2()[("ICA", 10.0)] else "No")
-    assert t2["agree_within"] == (t2["ours_within"] == t2["paper"])
+    for suffix, ok in (("", between), ("_within", within)):
+        # the verdict of each reading from the Wilson interval of its count, by hand
+        lo, hi = wilson(sum(ok), seeds)
+        want = "Yes" if lo > 0.5 else "No" if hi < 0.5 else "inconclusive"
+        assert t2[f"ours{suffix}"] == want
+        assert t2[f"agree{suffix}"] == (None if want == "inconclusive"
+                                        else want == t2["paper"])
 
 
 def test_reduced_fig14_point_and_sensor_range_cell():
@@ -160,11 +170,30 @@ def test_claims_summary_is_plain_json():
     }
     claims = {c["claim"]: c for c in json.loads(json.dumps(reproduce.claims_summary(fake)))}
     assert claims["ica-sensor-range"]["holds"] is False  # 0.9 success at 300 m contradicts it
-    assert claims["gca-sensor-range"]["holds"] is False
+    # 0.3 [0.15, 0.52] straddles one half: neither holds nor fails
+    assert claims["gca-sensor-range"]["holds"] is None
     assert claims["gca-noise"]["holds"] is True and claims["gca-noise"]["measured"] == 30.0
-    assert "by the between-group D_min it is 20.0" in claims["gca-noise"]["criterion"]
+    assert "by the between-group D_min: 20.0" in claims["gca-noise"]["criterion"]
     assert claims["gca-noise-dmin"]["holds"] is True
     assert claims["gca-noise-dmin"]["measured"] == 30.0
+
+
+def test_a_noise_claim_is_inconclusive_only_where_no_row_contradicts_it():
+    """GCA's claimed limit is read from claims.csv; rows up to it succeed, rows above fail,
+    and one row made inconclusive turns the verdict to None; one contradicting row to False."""
+    limit = float(paper_data.claims()["gca-noise"]["value"])
+    sigmas = (limit - 10.0, limit, limit + 10.0)
+
+    def verdict(labels):
+        rows = [{"method": "GCA", "sigma": s, "ours_within": lab, "ours": lab,
+                 "median_d_min_within": 25.0, "seeds": 20} for s, lab in zip(sigmas, labels)]
+        return {c["claim"]: c for c in reproduce.claims_summary({"table2": rows})}[
+            "gca-noise"]["holds"]
+
+    assert verdict(("Yes", "Yes", "No")) is True
+    assert verdict(("Yes", "inconclusive", "No")) is None
+    assert verdict(("Yes", "inconclusive", "Yes")) is False
+    assert verdict(("No", "Yes", "No")) is False
 
 
 def test_within_group_d_min_is_the_smallest_same_group_distance_of_the_frames():
