@@ -35,4 +35,4 @@ def loci(rows: list[Row]) -> dict[str, list[LocusRow]]:
     return out
 
 
-__all__ = ["LOCUS_GRIDS", "locus_rows", "loci", "tasks"]
+__all__ = ["LOCUS_GRIDS", "loci", "locus_rows", "tasks"]

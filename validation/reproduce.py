@@ -58,9 +58,10 @@ def table1_cell(z_offset: float, scheme: int, seeds: int, horizon: float, k: flo
     (C before CA before GCA). ``agree`` is judged on the interval of the paper's class: ``True``
     when its 95 % interval lies above one half (most runs end as the paper says), ``False``
     when it lies below, ``None`` (inconclusive) when it straddles one half. Every class carries
-    its fraction and interval (``fraction_C``, ``ci_low_C``, ``ci_high_C``, ...). ``boundary`` overrides the cohesion-enhancement boundary
-    ``(horizontal, vertical)``; ``readings`` applies a configuration of the readings audit
-    (its structure radius, if it sets one, replaces ``structure_radius``).
+    its fraction and interval (``fraction_C``, ``ci_low_C``, ``ci_high_C``, ...).
+    ``boundary`` overrides the cohesion-enhancement boundary ``(horizontal, vertical)``;
+    ``readings`` applies a configuration of the readings audit (its structure radius, if it
+    sets one, replaces ``structure_radius``).
     """
     base = PRESETS["gca-3d"]
     bh, bv = boundary if boundary is not None else (base.boundary_h, base.boundary_v)

@@ -186,7 +186,8 @@ def test_a_noise_claim_is_inconclusive_only_where_no_row_contradicts_it():
 
     def verdict(labels):
         rows = [{"method": "GCA", "sigma": s, "ours_within": lab, "ours": lab,
-                 "median_d_min_within": 25.0, "seeds": 20} for s, lab in zip(sigmas, labels)]
+                 "median_d_min_within": 25.0, "seeds": 20}
+                for s, lab in zip(sigmas, labels, strict=True)]
         return {c["claim"]: c for c in reproduce.claims_summary({"table2": rows})}[
             "gca-noise"]["holds"]
 
