@@ -120,8 +120,8 @@ def _relative_item(label: str) -> ErratumResult:
         return ErratumResult(
             equation=label,
             verdict="agrees",
-            printed=item.latex,
-            derived=to_latex(derived),
+            printed=f"${item.latex}$",
+            derived=f"${to_latex(derived)}$",
             consequence="none",
             evidence="printed minus derived expands to exactly 0 (term by term in the relative "
             "variables psi_i = psi + delta_psi_i)",
@@ -147,15 +147,15 @@ def _item_34() -> ErratumResult:
     return ErratumResult(
         equation="34",
         verdict="typo",
-        printed=item.latex,
-        derived=to_latex(derived),
+        printed=f"${item.latex}$",
+        derived=f"${to_latex(derived)}$",
         consequence="read literally the first fraction is a product of two velocity terms "
         "(units m/s^2 over m, not a rate) and the linearisation would lose the entry "
         "d(theta')/d(theta_2) = V_2/R of (39); with '+' the paper's own (39) row 4 follows",
         evidence="terms only in the printed form: "
-        + ", ".join(to_latex(t) for t in only_p)
+        + ", ".join(f"${to_latex(t)}$" for t in only_p)
         + "; terms only in the derived form: "
-        + ", ".join(to_latex(t) for t in only_d)
+        + ", ".join(f"${to_latex(t)}$" for t in only_d)
         + "; inserting '+' between the two V_2 terms makes the difference exactly 0",
     )
 
@@ -170,14 +170,14 @@ def _item_39() -> ErratumResult:
     poly = sp.expand((lam * sp.eye(6) - printed.subs(unit)).det(method="berkowitz"))
     unstable = routh_array(coefficients_of(poly, lam)).sign_changes()
     cells = ", ".join(
-        f"({i},{j}) printed {to_latex(printed[i - 1, j - 1])}, derived "
-        f"{to_latex(lin.jacobian[i - 1, j - 1])}" for i, j in wrong
+        f"({i},{j}) printed ${to_latex(printed[i - 1, j - 1])}$, derived "
+        f"${to_latex(lin.jacobian[i - 1, j - 1])}$" for i, j in wrong
     )
     return ErratumResult(
         equation="39",
         verdict="error",
-        printed=paper.JACOBIAN_39.latex,
-        derived=to_latex(lin.jacobian),
+        printed=f"${paper.JACOBIAN_39.latex}$",
+        derived=f"${to_latex(lin.jacobian)}$",
         consequence=f"the printed matrix has {unstable} eigenvalue(s) with positive real part "
         "(Routh sign changes of its characteristic polynomial): taken as printed, (39) "
         "predicts an UNSTABLE equilibrium, contradicting the paper's own conclusion",
@@ -197,11 +197,11 @@ def _item_equilibrium() -> ErratumResult:
     return ErratumResult(
         equation="section 4.1 equilibrium",
         verdict="agrees",
-        printed=paper.EQUILIBRIUM.latex,
-        derived=f"R_0 = {to_latex(eq.separation)}, circle radius {to_latex(eq.circle_radii[0])},"
-        f" turn rate {to_latex(eq.turn_rate)}",
+        printed=f"${paper.EQUILIBRIUM.latex}$",
+        derived=f"$R_0 = {to_latex(eq.separation)}$, circle radius "
+        f"${to_latex(eq.circle_radii[0])}$, turn rate ${to_latex(eq.turn_rate)}$",
         consequence="the paper gives only the counter-clockwise equilibrium; the mirror one is "
-        f"delta_psi = ({to_latex(mirror.point[dpsi1])}, {to_latex(mirror.point[dpsi2])}) "
+        f"delta_psi = (${to_latex(mirror.point[dpsi1])}$, ${to_latex(mirror.point[dpsi2])}$) "
         "with the same R_0 and spectrum",
         evidence="residual of all six rates at the printed point is exactly 0",
     )
@@ -228,13 +228,13 @@ def _item_40() -> ErratumResult:
     return ErratumResult(
         equation="40",
         verdict="error",
-        printed=paper.EIGENVALUES_40.latex,
-        derived=", ".join(to_latex(e) for e in derived),
+        printed=f"${paper.EIGENVALUES_40.latex}$",
+        derived="$" + ", ".join(to_latex(e) for e in derived) + "$",
         consequence="the printed pair has twice the derived imaginary part (the square root lacks "
         "the factor 1/2), and the horizontal pair is missing; the eigenvalues are complex, not "
         "'negative', but their real parts are -k/(2V) < 0, so the stability conclusion holds",
         evidence="derived eigenvalues not matched by any printed one: "
-        + ", ".join(to_latex(m) for m in missing)
+        + ", ".join(f"${to_latex(m)}$" for m in missing)
         + "; -a_3/2 +- (1/2) sqrt(a_3^2 - 8 a_3 a_4) equals the derived vertical pair exactly",
     )
 
@@ -248,7 +248,7 @@ def _item_41() -> ErratumResult:
     return ErratumResult(
         equation="41",
         verdict="agrees",
-        printed=paper.IDENTITIES_41.latex,
+        printed=f"${paper.IDENTITIES_41.latex}$",
         derived="with a_1 = V, a_2 = 2V/R_0^2, a_3 = k/V, a_4 = V/R_0 and R_0 = 4V^2/(k pi)",
         consequence="8 a_1 a_2 is the horizontal pair's discriminant term, which the printed "
         "eigenvalue list (40) omits",
@@ -264,8 +264,8 @@ def _item_stability() -> ErratumResult:
     return ErratumResult(
         equation="section 4.1 stability",
         verdict="agrees",
-        printed=paper.STABILITY_CLAIM.latex,
-        derived="char. polynomial " + to_latex(lin.char_poly_factored),
+        printed=f"${paper.STABILITY_CLAIM.latex}$",
+        derived="characteristic polynomial $" + to_latex(lin.char_poly_factored) + "$",
         consequence="stable for every V > 0, k > 0 (and, with V_1/k_1 = V_2/k_2, for unequal "
         "UAVs: the spectrum depends on k_1/V_1 only); a load-factor limit below k pi/2 "
         "removes asymptotic stability (see derive_load_limited_linearization)",
@@ -302,7 +302,7 @@ def _item_nuav() -> list[ErratumResult]:
             equation="42-43",
             verdict=_angle_mean_verdict(),
             basis="reading of prose",
-            printed=paper.NUAV["42-43"].latex,
+            printed=f"${paper.NUAV['42-43'].latex}$",
             derived="heading of the centroid's velocity = circular mean direction of the "
             "velocity vectors",
             consequence="an arithmetic mean of angles depends on how each angle is wrapped "
@@ -313,37 +313,37 @@ def _item_nuav() -> list[ErratumResult]:
         ErratumResult(
             equation="44-46",
             verdict=verdict_44,
-            printed=paper.NUAV["44-46"].latex,
+            printed=f"${paper.NUAV['44-46'].latex}$",
             derived="R_Ci = |C_i - P_i|, the LOS to the centroid of the others",
             consequence="the mean of the distances is not the distance to the centroid: for n = 3 "
-            f"on the steady circle of radius r it gives {to_latex(c3.mean_distance)} instead of "
-            f"{to_latex(c3.centroid_distance)}",
+            f"on the steady circle of radius r it gives ${to_latex(c3.mean_distance)}$ instead of "
+            f"${to_latex(c3.centroid_distance)}$",
             evidence="; ".join(
-                f"n={c}: mean {to_latex(r.mean_distance)}, true {to_latex(r.centroid_distance)}"
+                f"n={c}: mean ${to_latex(r.mean_distance)}$, true ${to_latex(r.centroid_distance)}$"
                 for c, r in checks.items()
             ),
         ),
         ErratumResult(
             equation="51",
             verdict=verdict_51,
-            printed=paper.NUAV["51"].latex,
+            printed=f"${paper.NUAV['51'].latex}$",
             derived="psi_ji = psi_ij + pi (mod 2 pi); sum_{j != 1} psi_CC,j then involves the "
             "LOS angles among the other UAVs",
             consequence="the reduction to a two-UAV problem (53)-(54) does not follow for n > 2; "
             "the identity psi_ij = pi - psi_ji is a reflection, not the reversed LOS",
             evidence="; ".join(
-                f"n={c}: with the paper's identity {to_latex(r.sum_51_own_identity)}, printed "
-                f"{to_latex(r.sum_51_printed)}, with the true relation "
-                f"{to_latex(r.sum_51_true_identity)}"
+                f"n={c}: with the paper's identity ${to_latex(r.sum_51_own_identity)}$, printed "
+                f"${to_latex(r.sum_51_printed)}$, with the true relation "
+                f"${to_latex(r.sum_51_true_identity)}$"
                 for c, r in checks.items()
             ),
         ),
         ErratumResult(
             equation="54",
             verdict=verdict_54,
-            printed=paper.NUAV["54"].latex,
+            printed=f"${paper.NUAV['54'].latex}$",
             derived="the centroid of the others moves at |mean velocity| = "
-            + ", ".join(f"{to_latex(r.leader_speed)} (n={c})" for c, r in checks.items()),
+            + ", ".join(f"${to_latex(r.leader_speed)}$ (n={c})" for c, r in checks.items()),
             consequence="the virtual leader is not a UAV of speed V: at the steady state it moves "
             "at V/(n-1), so (4) with V does not describe it for n > 2",
             evidence="velocity of the centroid of the others at the regular-polygon steady state",
@@ -351,7 +351,7 @@ def _item_nuav() -> list[ErratumResult]:
         ErratumResult(
             equation="55",
             verdict=verdict_55,
-            printed=paper.NUAV["55"].latex,
+            printed=f"${paper.NUAV['55'].latex}$",
             derived="k/(n-1) {-sum theta_j + sum theta_CC,j}",
             consequence="none once corrected: (58) follows from the '+' sign and (57)",
             evidence="the printed left side, summed out at n = 4, equals the printed right side "
@@ -361,19 +361,19 @@ def _item_nuav() -> list[ErratumResult]:
         ErratumResult(
             equation="57",
             verdict=verdict_57,
-            printed=paper.NUAV["57"].latex,
+            printed=f"${paper.NUAV['57'].latex}$",
             derived="sum_{j != 1} theta_CC,j = -(1/(n-1)) sum_{j != 1} theta_1j = -theta_CC,1",
             consequence="(59) should read eta_CV = -k(theta_C + theta_CC/(n-1)); the printed form "
             "holds for n = 2 only",
             evidence="; ".join(
-                f"n={c}: exact {to_latex(r.sum_57_exact)}, printed {to_latex(r.sum_57_printed)}"
+                f"n={c}: exact ${to_latex(r.sum_57_exact)}$, printed ${to_latex(r.sum_57_printed)}$"
                 for c, r in checks.items()
             ),
         ),
         ErratumResult(
             equation="59",
             verdict="error" if verdict_57 != "agrees" else "agrees",
-            printed=paper.NUAV["59"].latex,
+            printed=f"${paper.NUAV['59'].latex}$",
             derived="eta_CV,i = -k(theta_Ci + theta_CCi/(n-1))",
             consequence="the leader's pitch dynamics differ from (38) for n > 2",
             evidence="follows from the corrected (55) and the exact (57)",
@@ -387,7 +387,7 @@ def _item_nuav() -> list[ErratumResult]:
         ErratumResult(
             equation="section 4.2",
             verdict="error" if failing else "agrees",
-            printed=paper.NUAV["section 4.2"].latex,
+            printed=f"${paper.NUAV['section 4.2'].latex}$",
             derived="exact only for n = 2; the n-UAV steady circle is derived directly "
             "(derive_steady_circle) and its spectrum needs the full n-UAV linearisation",
             consequence="the paper's proof of n-UAV stability rests on (44), (51), (54) and (57),"
@@ -399,11 +399,11 @@ def _item_nuav() -> list[ErratumResult]:
         ErratumResult(
             equation="section 4.3",
             verdict=verdict_43,
-            printed=paper.STEADY_STATE_43.latex,
-            derived=f"circle radius {to_latex(steady.circle_radius)} (any n); distance to the "
-            f"centroid of the others {to_latex(steady.distance_to_centroid_of_others)}",
-            consequence=f"the printed value is {to_latex(ratio)} times the derived distance to the"
-            " centroid of the others: right for n = 2, and it wrongly predicts a circle that "
+            printed=f"${paper.STEADY_STATE_43.latex}$",
+            derived=f"circle radius ${to_latex(steady.circle_radius)}$ (any n); distance to the "
+            f"centroid of the others ${to_latex(steady.distance_to_centroid_of_others)}$",
+            consequence=f"the printed value is ${to_latex(ratio)}$ times the derived distance to "
+            "the centroid of the others: right for n = 2, and it wrongly predicts a circle that "
             "grows linearly with n; the final value theorem applied to the unforced linear "
             "model (39) returns zero deviations and cannot produce any R_ss",
             evidence="on a circle about the swarm centroid each UAV's LOS to the centroid of the "
@@ -419,8 +419,8 @@ def _item_61() -> ErratumResult:
     return ErratumResult(
         equation="61",
         verdict="agrees",
-        printed=paper.ALTITUDE_61.latex,
-        derived="Z_Ci - z_i = " + to_latex(steady.altitude_offset),
+        printed=f"${paper.ALTITUDE_61.latex}$",
+        derived="$Z_{Ci} - z_i = " + to_latex(steady.altitude_offset) + "$",
         consequence="at equilibrium theta_i = 0 needs Z_Ci = z_i for every i, i.e. every UAV at "
         "the mean altitude: a correct characterisation of the equilibrium, not a proof that it "
         "is reached",
@@ -484,18 +484,18 @@ def _item_rules() -> list[ErratumResult]:
             equation="9",
             verdict="typo" if r"\rm reg" in r["9"].latex else "agrees",
             basis="reading of prose",
-            printed=r["9"].latex,
-            derived=r"\Delta\theta = \theta_{req} - \theta",
+            printed=f"${r['9'].latex}$",
+            derived=r"$\Delta\theta = \theta_{req} - \theta$",
             consequence="none",
             evidence="'reg' for 'req', as in (8)",
         ),
         ErratumResult(
             equation="12",
             verdict=verdict_12,
-            printed=r["12"].latex,
-            derived=r"\psi_{Ci} = \operatorname{atan2}(Y_{Ci}-Y_i, X_{Ci}-X_i)",
+            printed=f"${r['12'].latex}$",
+            derived=r"$\psi_{Ci} = \operatorname{atan2}(Y_{Ci}-Y_i, X_{Ci}-X_i)$",
             consequence=f"arctan of a ratio loses the quadrant: a centroid straight behind gives "
-            f"{to_latex(printed_12)} instead of {to_latex(true_12)}, sending the UAV away; the "
+            f"${to_latex(printed_12)}$ instead of ${to_latex(true_12)}$, sending the UAV away; the "
             "same reading (atan2) is used for (14), (16), (20) and (62)",
             evidence="arctan(0/(-1)) = 0 while the direction is pi",
         ),
@@ -503,7 +503,7 @@ def _item_rules() -> list[ErratumResult]:
             equation="18-19",
             verdict=_angle_mean_verdict(),
             basis="reading of prose",
-            printed=r["18-19"].latex,
+            printed=f"${r['18-19'].latex}$",
             derived="circular mean of the two directions",
             consequence="the arithmetic mean of 170 deg and -170 deg is 0 deg, the opposite of "
             "both targets; the circular mean gives 180 deg",
@@ -512,11 +512,11 @@ def _item_rules() -> list[ErratumResult]:
         ErratumResult(
             equation="22",
             verdict=verdict_22,
-            printed=r["22"].latex,
-            derived=r"\psi_{Di} = \operatorname{atan2}(Y_i-Y_{Ci}, X_i-X_{Ci})",
+            printed=f"${r['22'].latex}$",
+            derived=r"$\psi_{Di} = \operatorname{atan2}(Y_i-Y_{Ci}, X_i-X_{Ci})$",
             consequence="the printed ratio is the direction to the centroid mirrored about the "
             "x axis, not away from it: for a centroid at +45 deg it gives "
-            f"{to_latex(printed_22)} (component along the away direction {to_latex(gain)}), so "
+            f"${to_latex(printed_22)}$ (component along the away direction ${to_latex(gain)}$), so "
             "dispersion would not separate the UAVs",
             evidence="(Y_i - Y_C)/(X_C - X_i) = -tan(psi_toward); the away direction has "
             "tan(psi_away) = tan(psi_toward)",
@@ -524,7 +524,7 @@ def _item_rules() -> list[ErratumResult]:
         ErratumResult(
             equation="23",
             verdict=verdict_23,
-            printed=r["23"].latex,
+            printed=f"${r['23'].latex}$",
             derived="minus the elevation of the LOS to the centroid",
             consequence="none",
             evidence="arctan((Z_i - Z_C)/rho) = -arctan((Z_C - Z_i)/rho) with rho >= 0",
@@ -533,7 +533,7 @@ def _item_rules() -> list[ErratumResult]:
             equation="24-25",
             verdict=_angle_mean_verdict(),
             basis="reading of prose",
-            printed=r["24-25"].latex,
+            printed=f"${r['24-25'].latex}$",
             derived="circular mean of the neighbours' headings and pitches",
             consequence="an arithmetic mean of headings fails across +-pi (see 18-19)",
             evidence="wrap-around of angles",
@@ -542,20 +542,20 @@ def _item_rules() -> list[ErratumResult]:
             equation="26",
             verdict="ambiguous" if fires_alone else "agrees",
             basis="reading of prose",
-            printed=r["26"].latex,
+            printed=f"${r['26'].latex}$",
             derived="w_AV,i = 1 if |P_i - C_alien,i| <= rho_col else 0",
             consequence="a vector is compared with a scalar, and C_rho,i (all UAVs in range) "
             "includes the own group: read literally, avoidance would fire with no alien present. "
             "We read the distance to the centroid of the aliens in range",
             evidence="nomenclature: C_rho,i = centroid of all UAVs in sensor range rho; for one "
             "group alone (an equilateral triangle of side s) the distance to it is "
-            f"{to_latex(literal)}, below rho_col for small s",
+            f"${to_latex(literal)}$, below rho_col for small s",
         ),
         ErratumResult(
             equation="27",
             verdict="ambiguous" if constant_27 else "agrees",
             basis="reading of prose",
-            printed=r["27"].latex,
+            printed=f"${r['27'].latex}$",
             derived="psi_AV = f_1 pi/2 + psi_ref, psi_ref the current heading (as printed) or the"
             " course held when the alien was first detected (as the prose says: 'normal to the "
             "original direction')",
@@ -567,7 +567,7 @@ def _item_rules() -> list[ErratumResult]:
         ErratumResult(
             equation="29-30",
             verdict="ambiguous" if singular_30 else "agrees",
-            printed=r["29-30"].latex,
+            printed=f"${r['29-30'].latex}$",
             derived="f_2 as printed (climb when above the alien centroid); theta_AV limited",
             consequence="f_2 increases the vertical separation, as intended; but the command "
             "theta_i +- pi/2 drives the pitch to the vertical, where (4) is singular, so a pitch "
@@ -612,7 +612,7 @@ def _item_28() -> ErratumResult:
     wrapped = [i + 1 for i, r in enumerate(rows) if r.hi <= r.lo]
     text = ", ".join(f"row {i}: {e}" for i, e in effects)
     derived = "; ".join(
-        f"{s.name}: [{to_latex(s.lo)}, {to_latex(s.hi)}) compare {s.coordinate}, f_1 = "
+        f"{s.name}: [${to_latex(s.lo)}$, ${to_latex(s.hi)}$) compare {s.coordinate}, f_1 = "
         f"{s.value_if_ge:+d} if {s.coordinate} >= {s.coordinate.upper()}_ca"
         for s in avoidance.TURN_SECTORS
     )
@@ -621,8 +621,8 @@ def _item_28() -> ErratumResult:
         equation="28",
         verdict="error" if clashes or mismatched or wrong_way else "agrees",
         printed="; ".join(
-            f"{r.value:+d} if {to_latex(r.lo)} {'<=' if r.lo_inclusive else '<'} psi "
-            f"{'<=' if r.hi_inclusive else '<'} {to_latex(r.hi)} and {r.coordinate} "
+            f"{r.value:+d} if ${to_latex(r.lo)}$ {'<=' if r.lo_inclusive else '<'} psi "
+            f"{'<=' if r.hi_inclusive else '<'} ${to_latex(r.hi)}$ and {r.coordinate} "
             f"{r.comparison} {r.reference}" for r in rows
         ),
         derived=derived,
@@ -660,9 +660,8 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ErratumResult(
             equation="31",
             verdict="error" if not d1 > d2 else "agrees",
-            printed=paper.RULES["31"].latex
-            + "; section 5.1: "
-            + paper.SECTION_5["5.1 ranges"].latex,
+            printed=f"${paper.RULES['31'].latex}$; section 5.1: "
+            f"${paper.SECTION_5['5.1 ranges'].latex}$",
             derived="d_min = d_far if |P_i - C_alien| > rho_exp, d_near > d_far inside (expansion)",
             consequence=f"(31) requires d_1 > d_2, but section 5 gives d_1 = {d1} m < d_2 = {d2} m:"
             " with the printed values the group would CONTRACT (d_min 200 -> 100 m) when aliens "
@@ -673,8 +672,8 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ErratumResult(
             equation="section 5.1 speed",
             verdict=verdict_speed,
-            printed=paper.SECTION_5["5.1 speed"].latex + " (also section 5.2)",
-            derived=r"V = 20\,\mathrm{m\,s^{-1}}",
+            printed=f"${paper.SECTION_5['5.1 speed'].latex}$ (also section 5.2)",
+            derived=r"$V = 20\,\mathrm{m\,s^{-1}}$",
             consequence="none: 20 m/s is a plausible UAV speed",
             evidence=f"printed unit exponents {unit}; a speed has {speed}, the inverse",
         ),
@@ -682,7 +681,7 @@ def _item_31_and_section5() -> list[ErratumResult]:
             equation="section 3.1 w_c",
             verdict=verdict_wc,
             basis="reading of prose",
-            printed=paper.GCA_COHESION_PROSE.latex + "; section 5: " + ", ".join(
+            printed=f"${paper.GCA_COHESION_PROSE.latex}$; section 5: " + ", ".join(
                 f"w_c {w['nominal']['w_c']} -> {w['alien']['w_c']}" for w in (w51, w52)),
             derived="GCA should raise w_c when an alien is detected",
             consequence=f"section 5's GCA weights halve w_c; its share of the total weight drops "
@@ -696,7 +695,7 @@ def _item_31_and_section5() -> list[ErratumResult]:
             equation="section 5.2 parameters",
             verdict="ambiguous",
             basis="reading of prose",
-            printed=paper.SECTION_5["5.2 parameters"].latex,
+            printed=f"${paper.SECTION_5['5.2 parameters'].latex}$",
             derived="H_min, V_min: undefined; the cohesion-enhancement boundary is a "
             "parameter (boundary_h, boundary_v; 200 m and 100 m by default)",
             consequence="H_min and V_min are never defined. Read as the horizontal and vertical "
@@ -709,8 +708,8 @@ def _item_31_and_section5() -> list[ErratumResult]:
         ErratumResult(
             equation="section 6 w_c range",
             verdict="ambiguous" if ranges[0] != ranges[1] else "agrees",
-            printed=paper.SECTION_5["5.2 w_c range"].latex + "; conclusion: "
-            + paper.SECTION_5["6 w_c range"].latex,
+            printed=f"${paper.SECTION_5['5.2 w_c range'].latex}$; conclusion: "
+            f"${paper.SECTION_5['6 w_c range'].latex}$",
             derived="to be measured (Figure 14 reproduction)",
             consequence="the two recommended ranges differ (upper end 0.4 against 0.3) and are "
             "stated for different w_d, w_h",

@@ -11,9 +11,10 @@ def _f(x: float) -> str:
     return f"{float(x):.3g}"
 
 
-def backends_section(cells_rows: list[dict], backend: str) -> list[Block]:
-    """The blocks of section 7.6 from the task rows of the ``backends`` experiment;
-    ``backend``: the one that computed every other result of this report."""
+def backends_section(cells_rows: list[dict], backend: str) -> tuple[list[Block], Table]:
+    """The blocks of section 7.6 from the task rows of the ``backends`` experiment, and its
+    long table (for the appendix); ``backend``: the one that computed every other result of
+    this report."""
     from swarmstab.validation.backends import summarise
 
     rows = summarise(cells_rows)
@@ -35,7 +36,7 @@ def backends_section(cells_rows: list[dict], backend: str) -> list[Block]:
          "agree"),
         tuple((t, c, fractions(g, "numpy"), fractions(g, "compiled"),
                f"{sum(r['agree'] for r in g)}/{len(g)}") for (t, c), g in by_cell.items()),
-        caption="Table 7.6. Each outcome's fraction over the same seeds on both backends, with "
+        caption="Table RA.3. Each outcome's fraction over the same seeds on both backends, with "
                 "its 95 % Wilson interval; 'agree': outcomes whose fraction lies within the "
                 "other backend's interval (Table 2: success by the between-group D_min and, "
                 "'success_within', by the paper's within-group D_min).",
@@ -52,6 +53,5 @@ def backends_section(cells_rows: list[dict], backend: str) -> list[Block]:
              f"and 2, {agree} of {len(rows)} outcome fractions agree within their intervals "
              f"({same} are equal)"
              + (": " + "; ".join(f"{r['cell']} {r['outcome']}" for r in off) + " do not."
-                if off else ".")),
-        table,
-    ]
+                if off else ".") + " Every cell: [Table RA.3](#table-ra-3)."),
+    ], table

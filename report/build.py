@@ -18,31 +18,18 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 
-from swarmstab.derivations import agent, nuav, paper
-from swarmstab.derivations.equilibrium import (
-    derive_circular_equilibrium,
-    derive_load_limited_equilibrium,
-    derive_weighted_gain,
-)
-from swarmstab.derivations.errata import derive_errata
+from swarmstab.derivations.errata import ErratumResult
 from swarmstab.derivations.errors import InputError
-from swarmstab.derivations.linearize import derive_linearization, derive_load_limited_linearization
-from swarmstab.derivations.relative import (
-    derive_los_rates,
-    derive_relative_model,
-    planar_restriction,
-)
-from swarmstab.derivations.symbols import STATE, to_latex
 from swarmstab.report.backends_section import backends_section
-from swarmstab.report.findings import findings_section
+from swarmstab.report.findings import VERDICT, erratum_anchor, findings_section
 from swarmstab.report.render import (
     Block,
     Code,
     Contents,
     Figure,
     Heading,
+    Item,
     Math,
     Para,
     Table,
@@ -51,7 +38,7 @@ from swarmstab.report.render import (
 )
 from swarmstab.report.safety_section import safety_section
 from swarmstab.support.outputs import write_atomic
-from swarmstab.validation import registry, store
+from swarmstab.validation import derived, registry, store
 from swarmstab.validation.evidence import audit_erratum, settle_erratum
 
 TITLE = "swarmstab: derivation report"
@@ -67,142 +54,134 @@ def _g(x: float | None, digits: int = 4) -> str:
     return f"{float(x):.{digits}g}"
 
 
-def _eq(lhs: str, rhs: sp.Basic) -> str:
-    return f"{lhs} = {to_latex(rhs)}"
-
-
-def model_section() -> list[Block]:
-    psi, theta, V, k = sp.symbols("psi theta V k", real=True)
-    eH, eV = sp.symbols("eta_H eta_V", real=True)
-    rates = agent.kinematics(psi, theta, V, eH, eV)
+def model_section(tex: dict[str, str]) -> list[Block]:
     names = (r"\dot x", r"\dot y", r"\dot z", r"\dot\psi", r"\dot\theta")
-    dpsi, dth = sp.symbols("Delta_psi Delta_theta", real=True)
-    law = agent.pursuit_accelerations(dpsi, dth, k)
-    w = sp.symbols("w_1:4", positive=True)
-    req = sp.symbols("psi_req1:4", real=True)
     return [
         Heading(2, "1. The model as implemented, (1)-(11)"),
         Para("One UAV's inertial kinematics (1)-(5) (`swarmstab.derivations.agent.kinematics`):"),
-        *[Math(f"{n} = {to_latex(r)}") for n, r in zip(names, rates, strict=True)],
+        *[Math(f"{n} = {tex[f'model.rate.{i}']}") for i, n in enumerate(names)],
         Para("Pursuit law (6)-(9), with the heading error wrapped to $(-\\pi, \\pi]$:"),
-        Math(f"\\eta_H = {to_latex(law[0])},\\quad \\eta_V = {to_latex(law[1])}"),
+        Math(f"\\eta_H = {tex['model.eta_H']},\\quad \\eta_V = {tex['model.eta_V']}"),
         Para("Superposition (10)-(11) of rule outputs (three rules shown):"),
-        Math(f"\\Delta\\psi_{{req}} = {to_latex(agent.superposed_error(w, req, psi))}"),
+        Math(f"\\Delta\\psi_{{req}} = {tex['model.superposed']}"),
         Code("swarmstab derive"),
     ]
 
 
-def relative_section() -> list[Block]:
-    los = derive_los_rates()
-    model = derive_relative_model()
-    out: list[Block] = [
+def relative_section(tex: dict[str, str]) -> list[Block]:
+    return [
         Heading(2, "2. Relative equations (32)-(38), derived"),
         Para("Two inertial UAVs; the LOS from UAV 1 to UAV 2 has range $R$, azimuth $\\psi$ "
              "and elevation $\\theta$. The geometry, differentiated by the chain rule, with "
              "(1)-(3) substituted and the positions written through $(R, \\psi, \\theta)$ "
              "(chart $R > 0$, $|\\theta| < \\pi/2$):"),
-        Math(_eq(r"\dot R", los.R_dot)),
-        Math(_eq(r"\dot\psi", los.psi_dot)),
-        Math(_eq(r"\dot\theta", los.theta_dot)),
+        Math(f"\\dot R = {tex['relative.R_dot']}"),
+        Math(f"\\dot\\psi = {tex['relative.psi_dot']}"),
+        Math(f"\\dot\\theta = {tex['relative.theta_dot']}"),
         Para("UAV 1 pursues UAV 2 (required angles $(\\psi, \\theta)$); UAV 2 pursues UAV 1 "
              "(required angles $(\\psi + \\pi, -\\theta)$, an exact identity). In the states "
-             f"${to_latex(sp.Matrix(STATE).T)}$ of (39) the closed loop is:"),
-        Math(to_latex(model.rhs)),
+             f"${tex['relative.state']}$ of (39) the closed loop is:"),
+        Math(tex["relative.rhs"]),
         Para("The absolute azimuth $\\psi$ drops out (rotation invariance). The planar case "
              "is the restriction to $\\theta = \\theta_1 = \\theta_2 = 0$; the out-of-plane "
-             f"rates there are ${to_latex(planar_restriction(model.rhs).invariance_residual.T)}$"
-             ", so the plane is invariant."),
+             f"rates there are ${tex['relative.planar_residual']}$, so the plane is invariant."),
         Code("swarmstab derive --latex"),
     ]
+
+
+#: The verdicts of the errata and their colours.
+VERDICT_CLASS = {"error": "bad", "typo": "bad", "agrees": "good", "ambiguous": ""}
+
+
+def _field_blocks(name: str, text: str) -> list[Block]:
+    """One field of an errata item: a whole formula as display math, full width; prose with
+    inline formulas as a paragraph."""
+    whole = re.fullmatch(r"\$([^$]+)\$", text.strip())
+    if whole:
+        return [Para(f"**{name}**"), Math(whole.group(1))]
+    return [Para(f"**{name}** {text}")]
+
+
+def errata_section(items: list[ErratumResult]) -> list[Block]:
+    """Each item of the paper's printed equations against the derivation, a block each: the
+    verdict and what it rests on, what is printed, what is derived, the consequence and the
+    evidence."""
+    counts = {v: sum(1 for e in items if e.verdict == v)
+              for v in ("agrees", "typo", "error", "ambiguous")}
+    out: list[Block] = [
+        Heading(2, "3. The paper's printed equations against the derivation"),
+        Para("Each item gives the verdict, what it rests on (a computation, or a computation "
+             "and a reading of the paper's prose), what is printed, what is derived, the "
+             "consequence and the evidence, all computed in `derivations/errata.py` (item "
+             "numbers are the paper's equations). Counts: "
+             + ", ".join(f"{v} {c}" for v, c in counts.items()) + "."),
+    ]
+    for e in items:
+        label = f"({e.equation})" if e.equation[0].isdigit() else e.equation
+        blocks: list[Block] = [
+            Heading(4, f"{label}: {e.verdict}", anchor=erratum_anchor(e.equation)),
+            Para(f"Verdict: **{e.verdict}**, by {e.basis}."),
+            *_field_blocks("Printed:", e.printed), *_field_blocks("Derived:", e.derived),
+            Para(f"**Consequence:** {e.consequence}"), Para(f"**Evidence:** {e.evidence}"),
+        ]
+        out.append(Item(tuple(blocks), VERDICT_CLASS.get(e.verdict, "")))  # type: ignore[arg-type]
+    out.append(Code("swarmstab errata --json"))
     return out
 
 
-def errata_section(numerical: tuple = ()) -> list[Block]:
-    """The errata table: the derivation's items, then those whose evidence is numerical."""
-    from swarmstab.derivations.plaintext import latex_to_text
-
-    rows, classes = [], []
-    for e in (*derive_errata(), *numerical):
-        printed = f"${e.printed}$" if "\\" in e.printed or "^" in e.printed else e.printed
-        derived = f"${e.derived}$" if e.derived.count("\\") > 1 else e.derived
-        rows.append((e.equation, e.verdict, printed, derived, latex_to_text(e.consequence),
-                     latex_to_text(e.evidence)))
-        classes.append({"error": "bad", "agrees": "good"}.get(e.verdict, ""))
-    counts = {v: sum(1 for e in (*derive_errata(), *numerical) if e.verdict == v)
-              for v in ("agrees", "typo", "error", "ambiguous")}
-    return [
-        Heading(2, "3. The paper's printed equations against the derivation"),
-        Para("Each item gives the verdict, what is printed, what is derived, the consequence "
-             "and the evidence, all computed in `derivations/errata.py`; long expressions are "
-             "folded (click to open). Counts: "
-             + ", ".join(f"{v} {c}" for v, c in counts.items()) + "."),
-        Table(("item", "verdict", "printed", "derived", "consequence", "evidence"),
-              tuple(rows), caption="Table 3.1. The paper's equations and claims against the "
-              "derivation (green: agrees, red: error).", widths=(7, 6, 20, 20, 24, 23),
-              classes=tuple(classes)),
-        Code("swarmstab errata --json"),
-    ]
-
-
-def linear_section() -> list[Block]:
-    eq = derive_circular_equilibrium().equal()
-    mirror = derive_circular_equilibrium("clockwise").equal()
-    general = derive_circular_equilibrium()
-    lin = derive_linearization()
-    wg = derive_weighted_gain()
-    ll = derive_load_limited_equilibrium()
-    sat = derive_load_limited_linearization()
-    modes = tuple((m.plane, f"${to_latex(m.factor)}$",
-                   ", ".join(f"${to_latex(e)}$" for e in m.eigenvalues),
-                   f"${to_latex(m.damping)}$", f"${to_latex(m.natural_frequency)}$")
-                  for m in lin.modes)
+def linear_section(tex: dict[str, str]) -> list[Block]:
+    modes = tuple((tex[f"linear.mode.{i}.plane"], f"${tex[f'linear.mode.{i}.factor']}$",
+                   tex[f"linear.mode.{i}.eigenvalues"],
+                   f"${tex[f'linear.mode.{i}.damping']}$",
+                   f"${tex[f'linear.mode.{i}.natural_frequency']}$")
+                  for i in range(int(tex["linear.modes"])))
+    routh = ", ".join(f"${tex[f'linear.routh.{i}']}$" for i in range(int(tex["linear.routh"])))
     return [
         Heading(2, "4. Equilibrium, linearisation and stability"),
-        Para("Circular equilibrium (residual of all six rates: "
-             f"${to_latex(general.residual.T)}$), for $V_1/k_1 = V_2/k_2$:"),
-        Math(to_latex(sp.Matrix([general.point[s] for s in STATE]).T)),
-        Para(f"Identical UAVs: $R_0 = {to_latex(eq.separation)}$, circle radius "
-             f"${to_latex(eq.circle_radii[0])}$, turn rate ${to_latex(eq.turn_rate)}$. Mirror "
-             f"equilibrium: $\\delta\\psi = ({to_latex(mirror.point[STATE[1]])}, "
-             f"{to_latex(mirror.point[STATE[2]])})$. A rule weight scales the gain: "
-             f"$k_{{eff}} = {to_latex(wg.effective_gain)}$."),
+        Para(f"Circular equilibrium (residual of all six rates: ${tex['linear.residual']}$), "
+             "for $V_1/k_1 = V_2/k_2$:"),
+        Math(tex["linear.point"]),
+        Para(f"Identical UAVs: $R_0 = {tex['linear.separation']}$, circle radius "
+             f"${tex['linear.circle_radius']}$, turn rate ${tex['linear.turn_rate']}$. Mirror "
+             f"equilibrium: $\\delta\\psi = ({tex['linear.mirror_dpsi1']}, "
+             f"{tex['linear.mirror_dpsi2']})$. A rule weight scales the gain: "
+             f"$k_{{eff}} = {tex['linear.effective_gain']}$."),
         Para("Load-factor limit: unchanged while "
-             f"$\\eta_{{H,\\max}} \\ge {to_latex(ll.threshold)}$; below, a family with "
-             f"circle radius ${to_latex(ll.circle_radius)}$ and "
-             f"$R = {to_latex(ll.family[STATE[0]])}$, horizontal characteristic polynomial "
-             f"${to_latex(sat.horizontal_char_poly)}$ (a zero and an undamped pair)."),
+             f"$\\eta_{{H,\\max}} \\ge {tex['linear.load_threshold']}$; below, a family with "
+             f"circle radius ${tex['linear.load_circle_radius']}$ and "
+             f"$R = {tex['linear.load_separation']}$, horizontal characteristic polynomial "
+             f"${tex['linear.load_char_poly']}$ (a zero and an undamped pair)."),
         Para("Jacobian (39) at the equilibrium:"),
-        Math(to_latex(lin.jacobian)),
+        Math(tex["linear.jacobian"], anchor="jacobian-39"),
         Para("Characteristic polynomial (40), factored:"),
-        Math(to_latex(lin.char_poly_factored)),
-        Table(("plane", "factor", "eigenvalues", "damping", "natural frequency"), modes),
-        Para("Routh first column (divided by the leading coefficient, $b = k/V$): "
-             + ", ".join(f"${to_latex(c)}$" for c in lin.stability_conditions)
-             + ". Every entry is a positive number times a power of $b > 0$: stable for all "
+        Math(tex["linear.char_poly"], anchor="char-poly-40"),
+        Table(("plane", "factor", "eigenvalues", "damping", "natural frequency"), modes,
+              caption="Table R4.1. The modes of the linearisation."),
+        Para(f"Routh first column (divided by the leading coefficient, $b = k/V$): {routh}. "
+             "Every entry is a positive number times a power of $b > 0$: stable for all "
              "$V, k > 0$."),
         Code("swarmstab derive\nswarmstab eigen --speed 20 --gain 1 --json"),
     ]
 
 
-def nuav_section() -> list[Block]:
-    sc = nuav.derive_steady_circle()
-    rows = []
-    for n in (2, 3, 4, 5):
-        c = nuav.check_paper_reduction(n)
-        rows.append((str(n), f"${to_latex(c.leader_speed)}$", f"${to_latex(c.mean_distance)}$",
-                     f"${to_latex(c.centroid_distance)}$", f"${to_latex(c.sum_57_exact)}$",
-                     f"${to_latex(c.sum_57_printed)}$"))
+def nuav_section(tex: dict[str, str]) -> list[Block]:
+    from swarmstab.validation.derived import REDUCTION_SIZES
+
+    rows = tuple((str(n), *(f"${tex[f'nuav.{n}.{f}']}$" for f in (
+        "leader_speed", "mean_distance", "centroid_distance", "sum_57_exact",
+        "sum_57_printed"))) for n in REDUCTION_SIZES)
     return [
         Heading(2, "5. n UAVs pursuing the centroid of the others"),
         Para(f"On a circle about the swarm centroid the heading error is "
-             f"${to_latex(sc.heading_error)}$, the turn rate ${to_latex(sc.turn_rate)}$ and "
-             f"the radius ${to_latex(sc.circle_radius)}$ for every $n$; the distance to the "
-             f"centroid of the others is ${to_latex(sc.distance_to_centroid_of_others)}$. The "
-             f"paper's section 4.3 prints ${to_latex(paper.STEADY_STATE_43.expr)}$."),
+             f"${tex['nuav.heading_error']}$, the turn rate ${tex['nuav.turn_rate']}$ and "
+             f"the radius ${tex['nuav.circle_radius']}$ for every $n$; the distance to the "
+             f"centroid of the others is ${tex['nuav.to_centroid_of_others']}$. The "
+             f"paper's section 4.3 prints ${tex['nuav.printed_43']}$ "
+             f"([item](#{erratum_anchor('section 4.3')}))."),
         Para("The paper's virtual-leader reduction against exact values on the steady polygon:"),
         Table(("n", "leader speed", "mean distance (44)", "distance to centroid",
-               "exact (57)", "printed (57)"), tuple(rows),
-              caption="Table 5.1. The virtual-leader reduction (42)-(62) on regular n-gons."),
+               "exact (57)", "printed (57)"), rows,
+              caption="Table R5.1. The virtual-leader reduction (42)-(62) on regular n-gons."),
         Code("swarmstab derive\nswarmstab validate nuav --json"),
     ]
 
@@ -212,8 +191,13 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
     eig, rad, cen, nu = res["eigen"], res["radius"], res["census"], res["nuav"]
     orders = observed_orders(eig)
-    settled = [r for r in rad if r["outcome"] != "unsettled"]
-    worst = max((r["rel_error"] for r in settled), default=None)
+    from swarmstab.validation.radius import ON_ONE_CIRCLE, OUTCOMES
+
+    circle = [r for r in rad if r["outcome"] in ON_ONE_CIRCLE]
+    other = [r for r in rad if r["outcome"] not in ON_ONE_CIRCLE]
+    worst = max((r["rel_error"] for r in circle), default=None)
+    worst_other = max((r["rel_error"] for r in other), default=None)
+    by_class = {c: sum(1 for r in rad if r["outcome"] == c) for c in OUTCOMES}
     out: list[Block] = [
         Heading(2, "6. Validation: derivation against the nonlinear simulator"),
         Para("The simulator integrates inertial UAV states; it never integrates the relative "
@@ -226,27 +210,40 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
              f"and {_g(orders['order_in_dt'], 3)} in dt (RK4)."),
         Table(("epsilon", "dt (s)", "max relative eigenvalue error"),
               tuple((_g(r["epsilon"]), _g(r["dt"]), _g(r["rel_error"], 3)) for r in eig),
-              caption="Table 6.1. Fitted against derived eigenvalues (V = 20 m/s, k = 1)."),
+              caption="Table R6.1. Fitted against derived eigenvalues (V = 20 m/s, k = 1)."),
         Heading(3, "6.2 Steady-circle radius"),
-        Para(f"{len(settled)} of {len(rad)} runs settle on one circle; there the measured "
-             "radius matches the derived 2V^2/(k pi w_c) to a relative error of at most "
-             f"{_g(worst, 2)}. The paper's section 4.3 value is n times larger."),
-        Table(("n", "dims", "V (m/s)", "k", "measured (m)", "derived (m)", "rel. error",
-               "paper (4.3) (m)", "outcome"),
+        Para(f"Of {len(rad)} runs, " + ", ".join(f"{c} end as '{k}'" for k, c in
+                                                  by_class.items() if c)
+             + f". On the {len(circle)} that settle on one circle ('single circle' or 'merged "
+             "circle') the measured radius matches the derived radius (61), 2V^2/(k pi w_c), "
+             "or V^2/eta_max below the load-factor limit, to a relative error of at most "
+             f"{_g(worst, 2)}: these agree. The other {len(other)} do not settle on a circle, "
+             "so (61), a property of the circle, does not apply; their mean radius differs from "
+             f"it by up to {_g(worst_other, 2)} (not a match: the runs show a different "
+             "motion). The paper's section 4.3 value is n/(n-1) times the derived distance to "
+             "the centroid of the others ([item](#eq-section-4-3)). Classes: "
+             + "; ".join(f"'{k}': {v}" for k, v in OUTCOMES.items()) + "."),
+        Table(("n", "dims", "V (m/s)", "k", "w_c", "eta_max (m/s^2)", "measured (m)",
+               "derived (61) (m)", "rel. error", "paper (4.3) (m)", "outcome", "agrees"),
               tuple((str(r["n"]), str(r["dims"]), _g(r["speed"]), _g(r["gain"]),
+                     _g(r["weight"]), "none" if r["eta_max"] is None else _g(r["eta_max"]),
                      _g(r["measured_radius"], 7), _g(r["predicted_radius"], 7),
-                     _g(r["rel_error"], 2), _g(r["paper_value"], 5), r["outcome"])
+                     _g(r["rel_error"], 2), _g(r["paper_value"], 5), r["outcome"],
+                     "yes" if r["outcome"] in ON_ONE_CIRCLE else "not comparable")
                     for r in rad),
-              caption="Table 6.2. Radius of the steady circle of n UAVs under cohesion."),
+              caption="Table R6.2. Radius of the steady circle of n UAVs under cohesion, with "
+              "every parameter that varies (the cohesion weight w_c scales the gain; eta_max "
+              "limits the turn).",
+              classes=tuple("good" if r["outcome"] in ON_ONE_CIRCLE else "" for r in rad)),
         Heading(3, "6.3 Outcome census (cohesion alone)"),
-        Para("Random starts of n UAVs under cohesion alone, classified after the horizon. The "
-             "paper says all settle on one circle; the fractions with 95 % Wilson intervals "
-             "say how often."),
+        Para("Random starts of n UAVs under cohesion alone, classified after the horizon by the "
+             "classes of section 6.2. The paper says all settle on one circle; the fractions "
+             "with 95 % Wilson intervals say how often."),
         Table(("n", "outcome", "runs", "fraction [95% CI]"),
               tuple((str(r["n"]), r["outcome"], f"{r['count']} of {r['seeds']}",
                      f"{_g(r['fraction'], 3)} [{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]")
                     for r in cen),
-              caption="Table 6.3. Where n UAVs under cohesion end up."),
+              caption="Table R6.3. Where n UAVs under cohesion end up."),
         Heading(3, "6.4 n-UAV spectrum in the rotating frame"),
         Table(("n", "zero modes", "translation modes", "max Re, other (1/s)",
                "contains the two-UAV spectrum", "extra eigenvalues"),
@@ -254,7 +251,7 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
                      _g(r["max_real_nonneutral"]), str(r["contains_two_uav_spectrum"]),
                      "; ".join(f"{_g(a)} ± {_g(b)}i" for a, b in r["extra_eigenvalues"]))
                     for r in nu),
-              caption="Table 6.4. Linearisation of n UAVs on the steady polygon."),
+              caption="Table R6.4. Linearisation of n UAVs on the steady polygon."),
         Code("swarmstab validate all --out DIR --jobs 2"),
     ]
     figs = _validation_figures(res, fig_dir)
@@ -263,25 +260,30 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
 
 def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
-    from swarmstab.stability.plotting import plot_loci
-    from swarmstab.validation.figures import eigen_loci
+    from swarmstab.stability.plotting import plot_loci, plot_root_locus
+    from swarmstab.validation.loci import loci as loci_of
     from swarmstab.validation.plots import plot_census, plot_convergence
 
     fig_dir.mkdir(parents=True, exist_ok=True)
     made = []
     p = fig_dir / "eigen_convergence.svg"
     write_atomic(p, lambda t: plot_convergence(t, res["eigen"]))
-    made.append((p, "Figure 6.1. Eigenvalue error against the perturbation epsilon and the "
+    made.append((p, "Figure R6.1. Eigenvalue error against the perturbation epsilon and the "
                  "step dt."))
-    loci = eigen_loci()
+    loci = loci_of(res["loci"])
     p = fig_dir / "eigen_loci.svg"
     write_atomic(p, lambda t: plot_loci(t, loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad,"
                                         " w_c = 1"))
-    made.append((p, "Figure 6.2. Real parts of the two-UAV eigenvalues along k, the speed V2 "
+    made.append((p, "Figure R6.2. Real parts of the two-UAV eigenvalues along k, the speed V2 "
                  "of UAV 2 and the load-factor limit eta_max (V = 20 m/s, k = 1)."))
+    p = fig_dir / "root_locus.svg"
+    write_atomic(p, lambda t: plot_root_locus(t, loci))
+    made.append((p, "Figure R6.3. The root locus: the same eigenvalues in the complex plane, "
+                 "coloured by the swept parameter; the arrows run from its first to its last "
+                 "value."))
     p = fig_dir / "census.svg"
     write_atomic(p, lambda t: plot_census(t, res["census"]))
-    made.append((p, "Figure 6.3. Outcome census with 95 % intervals."))
+    made.append((p, "Figure R6.4. Outcome census with 95 % intervals."))
     return made
 
 
@@ -297,16 +299,56 @@ def _claim_measured(c: dict) -> str:
     return text
 
 
+#: A three-valued agreement as a table cell, and as a row colour.
+AGREE_TEXT = {True: "yes", False: "no", None: "inconclusive"}
+AGREE_CLASS = {True: "good", False: "bad", None: ""}
+
+
+def _fraction(r: dict, value: str, low: str, high: str) -> str:
+    return f"{_g(r[value], 2)} [{_g(r[low], 2)}, {_g(r[high], 2)}]"
+
+
+def _count(flags: list, value: bool | None) -> int:
+    return sum(1 for f in flags if f is value)
+
+
+def table1_appendix(t1: list[dict]) -> Table:
+    """Table RA.1: Table 1 cell by cell, every class with its 95 % interval."""
+    return Table(("Z_D (m)", "scheme", "ours (majority)", "paper", "agree",
+                  "C [95% CI]", "CA [95% CI]", "GCA [95% CI]", "runs"),
+                 tuple((_g(r["z_offset"]), str(r["scheme"]), r["ours"], r["paper"],
+                        AGREE_TEXT[r["agree"]],
+                        *(_fraction(r, f"fraction_{c}", f"ci_low_{c}", f"ci_high_{c}")
+                          for c in ("C", "CA", "GCA")), str(r["seeds"])) for r in t1),
+                 caption="Table RA.1. Table 1, cell by cell: the fraction of runs ending in "
+                 "each class with its 95 % Wilson interval; a cell agrees when the interval "
+                 "of the paper's class lies above one half.",
+                 classes=tuple(AGREE_CLASS[r["agree"]] for r in t1))
+
+
+def fig14_appendix(f14: list[dict]) -> Table:
+    """Table RA.2: the flock sizes of Figure 14 as distributions (median and quartiles)."""
+    rows = []
+    for r in f14:
+        q1, med, q3 = np.percentile(r["flock_sizes"], [25, 50, 75])
+        rows.append((_g(r["w_c"]), _g(r["w_d"]), _g(r["w_h"]), _g(med, 4),
+                     f"{_g(q1, 4)} - {_g(q3, 4)}", f"{_g(min(r['flock_sizes']), 4)} - "
+                     f"{_g(max(r['flock_sizes']), 4)}", str(r["seeds"])))
+    return Table(("w_c", "w_d", "w_h", "median flock size (m)", "quartiles (m)", "range (m)",
+                  "runs"), tuple(rows),
+                 caption="Table RA.2. Figure 14's flock sizes over the seeds: median, "
+                 "quartiles and range (Figure R7.3 shows every run).")
+
+
 def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
-    from swarmstab.stability.plotting import plot_lines
+    from swarmstab.stability.plotting import plot_distributions, plot_lines
     from swarmstab.validation.plots import plot_table1_grid
     from swarmstab.validation.reproduce import claims_summary
 
     t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
     claims = claims_summary(res)
-    agree1 = sum(1 for r in t1 if r["agree"])
-    agree2 = sum(1 for r in t2 if r["agree"])
-    agree2w = sum(1 for r in t2 if r["agree_within"])
+    a1 = [r["agree"] for r in t1]
+    a2, a2w = [r["agree"] for r in t2], [r["agree_within"] for r in t2]
     grid = fig_dir / "table1_grid.svg"
     write_atomic(grid, lambda t: plot_table1_grid(t, t1))
     series = {}
@@ -319,6 +361,14 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
     write_atomic(fig_dir / "sensor_range_deviation.svg", functools.partial(
         plot_lines, series=series, xlabel="sensor range rho (m)",
         ylabel="mean largest deviation (deg)", title="deviation from the original course"))
+    f14_sorted = sorted(f14, key=lambda r: (r["w_d"], r["w_h"], r["w_c"]))
+    write_atomic(fig_dir / "fig14_flock_sizes.svg", functools.partial(
+        plot_distributions, groups={f"w_c {r['w_c']:g}, w_d {r['w_d']:g}, w_h {r['w_h']:g}":
+                                    np.array(r["flock_sizes"]) for r in f14_sorted},
+        xlabel="weights", ylabel="flock size (m)",
+        title="Figure 14: flock size of every run (red: median and quartiles)"))
+    spread = [r for r in f14 if np.percentile(r["flock_sizes"], 75)
+              > 2 * np.percentile(r["flock_sizes"], 25)]
     return [
         Heading(2, "7. Reproduction of section 5, ours against the paper"),
         Para("Each cell is a Monte Carlo batch of seeded runs of the paper's 3D setting; the "
@@ -326,104 +376,143 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
              "(`swarmstab.stability.scenario`). Sizes of this build: Table 1 "
              f"{store.describe_sizes('table1', t1)}, Table 2 {store.describe_sizes('table2', t2)}"
              f", Figure 14 {store.describe_sizes('fig14', f14)}, sensor range "
-             f"{store.describe_sizes('sensor-range', sr)}."),
+             f"{store.describe_sizes('sensor-range', sr)}. A verdict judged on a fraction is "
+             "inconclusive when the fraction's 95 % Wilson interval contains its threshold."),
         Heading(3, "7.1 Table 1: group-wise collision avoidance against Z_D"),
-        Para(f"Our class (the majority of the runs; a tie goes to the worse class) agrees with "
-             f"the paper's in {agree1} of {len(t1)} cells. C: a collision between groups; CA: "
-             "avoided, but a UAV left its group (farther than the structure radius from its "
-             "centroid); GCA: group-wise avoidance."),
-        Figure("figures/table1_grid.svg", "Figure 7.1. Table 1 as a grid: ours (each cell "
+        Para(f"A cell agrees when most of its runs end in the paper's class (the 95 % interval "
+             f"of that class's fraction above one half), differs when the interval lies below "
+             f"one half, and is inconclusive otherwise: agrees in {_count(a1, True)}, differs in "
+             f"{_count(a1, False)}, inconclusive in {_count(a1, None)} of {len(t1)} cells. C: "
+             "a collision between groups; CA: avoided, but a UAV left its group (farther than "
+             "the structure radius from its centroid); GCA: group-wise avoidance. Every cell "
+             "with its intervals: [Table RA.1](#table-ra-1)."),
+        Figure("figures/table1_grid.svg", "Figure R7.1. Table 1 as a grid: ours (each cell "
                "split into the fractions of runs ending C, CA and GCA) beside the paper's; "
-               "disagreeing cells are outlined and crossed."),
-        Table(("Z_D (m)", "scheme", "ours", "paper", "agree", "fraction C / CA / GCA", "runs"),
-              tuple((_g(r["z_offset"]), str(r["scheme"]), r["ours"], r["paper"],
-                     "yes" if r["agree"] else "no",
-                     f"{_g(r['fraction_C'], 2)} / {_g(r['fraction_CA'], 2)} / "
-                     f"{_g(r['fraction_GCA'], 2)}", str(r["seeds"])) for r in t1),
-              caption="Table 7.1. Table 1, cell by cell.",
-              classes=tuple("good" if r["agree"] else "bad" for r in t1)),
+               "disagreeing cells are outlined and crossed, inconclusive ones marked '?'."),
         Heading(3, "7.2 Table 2: position noise"),
-        Para(f"Success: D_min stays above 20 m and every group's C_max below the sensor range; "
-             f"ours is success in at least half of the runs. D_min is read both ways: by the "
-             f"paper's definition (the smallest distance between two UAVs of one group, at the "
-             f"recorded frames) ours agrees with the paper in {agree2w} of {len(t2)} cells; by "
-             f"the closest approach between groups (every step), in {agree2} of {len(t2)}."),
+        Para("Success: D_min stays above 20 m and every group's C_max below the sensor range; "
+             "ours is Yes when the 95 % interval of the success fraction lies above one half, "
+             "No when it lies below, inconclusive otherwise. D_min is read both ways: by the "
+             "paper's definition (the smallest distance between two UAVs of one group, at the "
+             f"recorded frames) ours agrees in {_count(a2w, True)}, differs in "
+             f"{_count(a2w, False)} and is inconclusive in {_count(a2w, None)} of {len(t2)} "
+             f"cells; by the closest approach between groups (every step), "
+             f"{_count(a2, True)} / {_count(a2, False)} / {_count(a2, None)}."),
         Table(("method", "sigma (m)", "paper", "within a group: success [95% CI]", "ours",
                "median D_min within (m)", "between groups: success [95% CI]", "ours",
                "collision-free runs", "runs"),
               tuple((r["method"], _g(r["sigma"]), r["paper"],
-                     f"{_g(r['success_fraction_within'], 2)} [{_g(r['ci_low_within'], 2)}, "
-                     f"{_g(r['ci_high_within'], 2)}]", r["ours_within"],
-                     _g(r["median_d_min_within"], 3),
-                     f"{_g(r['success_fraction'], 2)} "
-                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]", r["ours"],
+                     _fraction(r, "success_fraction_within", "ci_low_within", "ci_high_within"),
+                     r["ours_within"], _g(r["median_d_min_within"], 3),
+                     _fraction(r, "success_fraction", "ci_low", "ci_high"), r["ours"],
                      _g(r["collision_free_fraction"], 2), str(r["seeds"])) for r in t2),
-              caption="Table 7.2. Table 2, cell by cell, with both readings of D_min (the "
-              "row is marked by the paper's reading).",
-              classes=tuple("good" if r["agree_within"] else "bad" for r in t2)),
+              caption="Table R7.2. Table 2, cell by cell, with both readings of D_min (the "
+              "row is coloured by the paper's reading; uncoloured: inconclusive).",
+              classes=tuple(AGREE_CLASS[f] for f in a2w)),
         Heading(3, "7.3 Figure 14: flock size against the weights"),
         Para("One group without aliens; the flock size is the mean distance of its UAVs from "
-             "its centroid over the second half of the run."),
-        Table(("w_c", "w_d", "w_h", "flock size (m)", "std over runs (m)"),
-              tuple((_g(r["w_c"]), _g(r["w_d"]), _g(r["w_h"]), _g(r["flock_size"], 4),
-                     _g(r["flock_size_std"], 3)) for r in f14),
-              caption="Table 7.3. Flock size against w_c, w_d and w_h."),
+             "its centroid over the second half of the run. The runs of one weight setting "
+             "need not agree: in "
+             f"{len(spread)} of {len(f14)} settings the upper quartile is more than twice the "
+             "lower (a flock that holds together in some runs and splits in others), so each "
+             "setting is shown as its distribution, not as a mean and a standard deviation "
+             "(medians and quartiles: [Table RA.2](#table-ra-2))."),
+        Figure("figures/fig14_flock_sizes.svg", "Figure R7.3 (the paper's Figure 14). The flock "
+               "size of every run at each weight setting (points), with the median and the "
+               "quartiles (red)."),
         Heading(3, "7.4 Sensor range"),
         Para("GCA: success is the Table 1 class GCA (Scheme 3, Z_D = 20 m); ICA: success is no "
              "collision between groups."),
         Table(("method", "rho (m)", "success [95% CI]", "mean max heading deviation (deg)"),
-              tuple((r["method"], _g(r["rho"]), f"{_g(r['success_fraction'], 2)} "
-                     f"[{_g(r['ci_low'], 2)}, {_g(r['ci_high'], 2)}]",
+              tuple((r["method"], _g(r["rho"]),
+                     _fraction(r, "success_fraction", "ci_low", "ci_high"),
                      _g(r["mean_heading_deviation_deg"], 3)) for r in sr),
-              caption="Table 7.4. Success against the decision sensor range."),
-        Figure("figures/sensor_range_deviation.svg", "Figure 7.2 (the paper's Figures 19 and "
+              caption="Table R7.4. Success against the decision sensor range."),
+        Figure("figures/sensor_range_deviation.svg", "Figure R7.2 (the paper's Figures 19 and "
                "22). Mean largest heading and pitch deviation from the original course against "
                "the sensor range rho, GCA (Scheme 3) and ICA."),
         Heading(3, "7.5 The paper's quantitative claims"),
+        Para(f"Of {len(claims)} claims, {sum(1 for c in claims if c['holds'] is True)} hold, "
+             f"{sum(1 for c in claims if c['holds'] is False)} fail and "
+             f"{sum(1 for c in claims if c['holds'] is None)} are inconclusive."),
         Table(("claim (as printed)", "measured", "criterion", "verdict"),
-              tuple((c["source"], _claim_measured(c), c["criterion"],
-                     "holds" if c["holds"] else "does not hold") for c in claims),
-              caption="Table 7.5. Each quantitative claim of the prose, measured.",
+              tuple((c["source"], _claim_measured(c), c["criterion"], VERDICT[c["holds"]])
+                    for c in claims),
+              caption="Table R7.5. Each quantitative claim of the prose, measured.",
               widths=(40, 18, 27, 15),
-              classes=tuple("good" if c["holds"] else "bad" for c in claims)),
+              classes=tuple(AGREE_CLASS[c["holds"]] for c in claims)),
         Code("swarmstab reproduce all --out DIR --jobs 2"),
     ]
 
 
+def _panel_letters(titles: list[str]) -> str:
+    return "; ".join(f"({chr(97 + k)}) {t}" for k, t in enumerate(titles))
+
+
+def _paper_panels(caption: str, titles: list[str]) -> str:
+    """How the paper's panel letters map onto ours (:func:`track_panels`)."""
+    ours_traj = [chr(97 + k) for k, t in enumerate(titles) if t.startswith(("traj", "alt"))]
+    ours_rest = [chr(97 + k) for k, t in enumerate(titles) if not t.startswith(("traj", "alt"))]
+    span = lambda ls: f"({ls[0]})" if len(ls) == 1 else f"({ls[0]})-({ls[-1]})"  # noqa: E731
+    if "pitch" in caption.lower():
+        return (f"its (a) is our {span(ours_traj)}; its (b), the pitch angle, has no panel of "
+                f"ours: a pitch that settles to zero shows in our altitude panel as a constant "
+                f"altitude")
+    return f"its (a) is our {span(ours_traj)}, its (b) our {span(ours_rest)}"
+
+
 def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
-    """The paper's trajectory figures, ours: each with the paper's caption and our verdict."""
-    from swarmstab.stability.plotting import plot_simulation
-    from swarmstab.stability.simulate import simulate
+    """The paper's trajectory figures, ours, drawn from the stored tracks: each with our
+    panels, the paper's caption mapped onto them, and a verdict that counts collisions within
+    groups (the paper: "a non-zero D_min ensures no collision within the group")."""
+    from swarmstab.stability.plotting import Track, plot_track, track_panels
     from swarmstab.validation import paper_data
     from swarmstab.validation.reproduce import trajectory_cases
 
     cases = trajectory_cases()
     figures = paper_data.figures()
     agree = sum(1 for r in rows if r["agree"])
+    outcome = sum(1 for r in rows if r["agree_outcome"])
+    colliding = sum(1 for r in rows if r["collisions_within"])
     out: list[Block] = [
         Heading(2, "8. Encounters: the paper's trajectory figures, ours"),
-        Para("Each figure is one run of our simulator with the seed of its scenario: "
-             "trajectories from the start (circles) to the end (arrows along the heading), "
-             "C_max and the closest approach between groups, and the within-group D_min on an "
-             "axis of its own. Under each: the paper's caption, what its prose says happens, "
-             f"and what happens in ours. Agreement: {agree} of {len(rows)}."),
+        Para("Each figure is one run of our simulator with the seed of its scenario, drawn "
+             "from its stored track: the paths from the start (circles) to the end (arrows "
+             "along the heading), each group's C_max, the closest approach between groups "
+             "(with two groups), and the within-group D_min on a logarithmic axis of its own. "
+             "Under each: our panels, the paper's caption and how its panels map onto ours, "
+             "what its prose says happens, and what happens in ours. A figure agrees when its "
+             "outcome is the paper's and no two UAVs of one group come within the collision "
+             f"radius. The outcome is the paper's in {outcome} of {len(rows)} figures; UAVs of "
+             f"one group collide in {colliding} of them; both hold in {agree} of {len(rows)}."),
     ]
     for number, r in enumerate(rows, start=1):
         name = r["case"]
+        sc = cases[name]
+        track = Track.from_row(r["track"], sc.name, tuple(g.name for g in sc.groups),
+                               sc.collision_radius, int(r["seed"]))
         path = fig_dir / f"encounter_{name}.svg"
-        write_atomic(path, functools.partial(plot_simulation, simulate(cases[name])))
+        write_atomic(path, functools.partial(plot_track, track))
+        titles = track_panels(track.positions.shape[2], len(track.names))
         verdict = "agrees" if r["agree"] else "differs"
-        measures = (f"D_min within groups {_g(r['d_min_within'], 3)} m"
-                    + (f", closest approach between groups {_g(r['closest_between'], 3)} m"
+        measures = (f"{r['collisions_within']} collisions within groups (D_min within "
+                    f"{_g(r['d_min_within'], 3)} m)"
+                    + (f", {r['collisions_between']} between groups (closest approach "
+                       f"{_g(r['closest_between'], 3)} m)"
                        if r["closest_between"] is not None else "")
-                    + f", C_max {_g(r['c_max'], 3)} m, {r['collisions_between']} collisions "
-                    f"between groups")
+                    + f", largest C_max {_g(r['c_max'], 3)} m")
+        caption = figures[name]["caption"]
+        mapping = _paper_panels(caption, titles)
         out += [
-            Heading(3, f"8.{number} {r['figure']} ({name})"),
+            Heading(3, f"8.{number} The paper's {r['figure']} ({name})"),
             Figure(f"figures/{path.name}",
-                   f"{figures[name]['caption']} Paper: {r['expected']} "
-                   f"({figures[name]['source']}). Ours (seed {r['seed']}, "
-                   f"{_g(r['horizon'])} s): {r['ours']}; {measures}. Verdict: {verdict}."),
+                   f"Figure R8.{number}. Ours, seed {r['seed']}, {_g(r['horizon'])} s: "
+                   f"{_panel_letters(titles)}. The paper's caption ({mapping}): "
+                   f"'{caption}' Paper: {r['expected']} "
+                   f"({figures[name]['source']}). Ours: {r['ours']}; {measures}. "
+                   f"Verdict: {verdict}"
+                   + ("" if r["agree"] or not r["agree_outcome"] else
+                      " (the outcome agrees, but UAVs of one group collide)") + "."),
         ]
     out.append(Code("swarmstab reproduce encounters --out DIR"))
     return out
@@ -433,13 +522,37 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
     """Section 10: the periodic orbits, their multipliers, the basins, the load-limited
     family, and the verdict on the paper's claim."""
     found = [r for r in res["orbits"] if r.get("orbit")]
-    orbits = _orbit_blocks(res["orbits"], found)
-    return [*orbits, *_basin_blocks(res["basins"], fig_dir, len(orbits)),
+    orbits = _orbit_blocks(res["orbits"], found, fig_dir)
+    drawn = sum(1 for b in orbits if isinstance(b, Figure))
+    return [*orbits, *_basin_blocks(res["basins"], fig_dir, drawn + 1),
             *_neutral_blocks(res["neutral"]), *_attractor_verdict(res["orbits"], found)]
 
 
-def _orbit_blocks(orbits: list[dict], found: list[dict]) -> list[Block]:
-    """Tables 10.1-10.2 (the orbits and their multipliers) and the census ends not refined."""
+def _orbit_figures(found: list[dict], fig_dir: Path) -> list[Block]:
+    """Figures R10.1-: each orbit's paths over one period of its pair distances, and the pair
+    distances (from the path stored in its row)."""
+    from swarmstab.stability.plotting import plot_orbit
+
+    out: list[Block] = []
+    for r in found:
+        o = r["orbit"]
+        path = fig_dir / f"orbit_n{r['n']}_{r['dims']}d.svg"
+        x, y = np.array(o["path"]["x"]), np.array(o["path"]["y"])
+        write_atomic(path, functools.partial(
+            plot_orbit, t=np.array(o["path"]["t"]), x=x, y=y,
+            title=f"n = {r['n']}, {r['dims']}D start (seed {r['seed']}): period "
+                  f"{_g(o['period'])} s, shape period {_g(o['distance_period'])} s"))
+        out.append(Figure(f"figures/{path.name}", f"Figure R10.{len(out) + 1}. The periodic "
+                          f"orbit of n = {r['n']} UAVs ({r['dims']}D start, seed {r['seed']}) "
+                          f"over one period of its pair distances "
+                          f"({_g(o['distance_period'])} s): (a) the paths (start: circles), (b) "
+                          "every pair distance."))
+    return out
+
+
+def _orbit_blocks(orbits: list[dict], found: list[dict], fig_dir: Path) -> list[Block]:
+    """Tables R10.1-R10.2 (the orbits and their multipliers), their figures and the census ends
+    not refined."""
     orbit_rows = []
     for r in found:
         o = r["orbit"]
@@ -481,10 +594,11 @@ def _orbit_blocks(orbits: list[dict], found: list[dict]) -> list[Block]:
                "min distance (m)", "max distance (m)", "stable", "largest |multiplier|",
                "shooting residual", "simulator deviation over 10 periods (m)",
                "scaling mismatch", "within 10 m"), tuple(orbit_rows),
-              caption="Table 10.1. The relative periodic orbits found from census starts."),
+              caption="Table R10.1. The relative periodic orbits found from census starts."),
         Table(("orbit", "planar multipliers (time shift removed)",
                "vertical multipliers (3D; one is the vertical translation)"), mult_rows,
-              caption="Table 10.2. Floquet multipliers."),
+              caption="Table R10.2. Floquet multipliers."),
+        *_orbit_figures(found, fig_dir),
     ]
     settled = [r for r in orbits if not r.get("orbit")]
     if settled:
@@ -504,9 +618,8 @@ def _orbit_blocks(orbits: list[dict], found: list[dict]) -> list[Block]:
     return out
 
 
-def _basin_blocks(blocks: list[dict], fig_dir: Path, before: int) -> list[Block]:
-    """The basin figures and Table 10.3 (area fractions); a figure's number is the count of
-    the section's blocks before it (``before`` of them from :func:`_orbit_blocks`)."""
+def _basin_blocks(blocks: list[dict], fig_dir: Path, first: int) -> list[Block]:
+    """The basin figures (numbered from ``first``) and Table R10.3 (area fractions)."""
     from swarmstab.stability.plotting import plot_basin
     from swarmstab.validation import basins
 
@@ -524,19 +637,19 @@ def _basin_blocks(blocks: list[dict], fig_dir: Path, before: int) -> list[Block]
             plot_basin, image=img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
             outcomes=basins.OUTCOMES, xlabel=labels[0], ylabel=labels[1],
             title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts"))
-        out.append(Figure(f"figures/{path.name}", f"Figure 10.{before + len(out)}. Basin of each "
+        out.append(Figure(f"figures/{path.name}", f"Figure R10.{first + len(out)}. Basin of each "
                           f"outcome on the '{s}' slice (`swarmstab.validation.basins`)."))
     out.append(Table(("slice", "outcome", "area fraction [95% CI]", "starts"),
                      tuple((r["slice"], r["outcome"], f"{_g(r['fraction'], 3)} "
                             f"[{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]", str(r["count"]))
                            for r in summary if r["count"] or r["outcome"] in ("circle",
                                                                              "periodic orbit")),
-                     caption="Table 10.3. Area fractions of the outcomes on each slice."))
+                     caption="Table R10.3. Area fractions of the outcomes on each slice."))
     return out
 
 
 def _neutral_blocks(neutral: list[dict]) -> list[Block]:
-    """Table 10.4: the load-limited circle's neutral family."""
+    """Table R10.4: the load-limited circle's neutral family."""
     return [
         Para("Below k pi/2 the load-factor limit makes the circle marginal (a zero and an "
              "undamped pair, section 4). Perturbing the separation of two UAVs on the "
@@ -546,7 +659,7 @@ def _neutral_blocks(neutral: list[dict]) -> list[Block]:
               tuple((_g(r["epsilon"]), _g(r["amplitude_first"], 6), _g(r["amplitude_last"], 6),
                      _g(r["amplitude_ratio"], 6), _g(r["amplitude_over_epsilon"], 6))
                     for r in neutral),
-              caption=f"Table 10.4. The load-limited circle (eta_max = "
+              caption=f"Table R10.4. The load-limited circle (eta_max = "
               f"{_g(neutral[0]['eta_max'])} m/s^2, {_g(neutral[0]['horizon'])} s): a neutral "
               "family."),
     ]
@@ -608,7 +721,7 @@ _AUDIT_HEADS = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_mi
 
 
 def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
-    """The audit's factors, its design and the effects (Tables 9.1-9.3, Figure 9.1)."""
+    """The audit's factors, its design and the effects (Tables R9.1-R9.3, Figure R9.1)."""
     from swarmstab.validation.plots import plot_factor_effects
 
     d = doc["design"]
@@ -625,7 +738,7 @@ def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
         Heading(2, "9. What it takes to reproduce section 5"),
         Para(f"Each reading of an ambiguous or erroneous printed item, each parameter the paper "
              f"leaves unstated, and two dispersion variants the paper does not print are "
-             f"factors (Table 9.1), screened in a {d['screen']} design of {d['screen_runs']} "
+             f"factors (Table R9.1), screened in a {d['screen']} design of {d['screen_runs']} "
              f"configurations (resolution {d['resolution']}: {clear}). Every configuration "
              f"is scored on the whole of section 5 with {d['seeds']} seeds a cell: the "
              f"{n_table1} cells of Table 1, the cells of Table 2 by both readings of D_min, "
@@ -637,14 +750,14 @@ def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
         Table(("factor", "kind", "levels (first: today's)", "what it changes"),
               tuple((f["factor"], f["kind"], " / ".join(f["levels"]), f["text"])
                     for f in doc["factors"]),
-              caption="Table 9.1. The factors of the audit."),
-        Figure(f"figures/{path.name}", "Figure 9.1. Effect of each factor (mean score at its "
+              caption="Table R9.1. The factors of the audit."),
+        Figure(f"figures/{path.name}", "Figure R9.1. Effect of each factor (mean score at its "
                "second level minus at its first, over the screen) on the fraction of all items "
                "and of Table 1 cells that agree with the paper; whiskers: Lenth's 95 % margin."),
         Table(("factor", *heads),
               tuple((f["factor"], *(_effect_text(f[k], units[k]) for k in keys))
                     for f in doc["factors"]),
-              caption="Table 9.2. Effects on every score, with Lenth's 95 % interval; * marks "
+              caption="Table R9.2. Effects on every score, with Lenth's 95 % interval; * marks "
               "an effect beyond the margin (fractions of items; D_min in m)."),
     ]
     if doc["refinement"]:
@@ -652,13 +765,13 @@ def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
                          tuple((r["term"], *(f"{r[k]:+.3f}" for k in (
                              "agreement", "table1_agree", "table2_agree", "claims_hold")))
                                for r in doc["refinement"]),
-                         caption="Table 9.3. The full factorial around today's readings: main "
+                         caption="Table R9.3. The full factorial around today's readings: main "
                          "effects and two-factor interactions."))
     return out
 
 
 def _audit_comparison(doc: dict) -> list[Block]:
-    """Today's readings against the best configuration found (Tables 9.4-9.8)."""
+    """Today's readings against the best configuration found (Tables R9.4-R9.5)."""
     nominal, best = doc["nominal"], doc["best"]
     keys, heads = _AUDIT_KEYS, _AUDIT_HEADS
     out: list[Block] = []
@@ -669,39 +782,22 @@ def _audit_comparison(doc: dict) -> list[Block]:
                f"{_g(r['agreement_ci'][1], 2)}]",
                *(_g(r[k], 3) for k in keys[1:6]), _g(r["d_min_within"], 3))
               for name, r in (("today's readings", nominal), ("best found", best))),
-        caption="Table 9.4. Today's readings against the configuration with the most items in "
+        caption="Table R9.4. Today's readings against the configuration with the most items in "
         "agreement (fractions; all items with a 95 % Wilson interval)."))
-    nd, bd = doc["nominal_detail"], doc["best_detail"]
-    out.append(Table(("Z_D (m)", "scheme", "paper", "today's readings", "best found"),
-                     tuple((_g(a["z_offset"]), str(a["scheme"]), a["paper"], a["ours"], b["ours"])
-                           for a, b in zip(nd["table1"], bd["table1"], strict=True)),
-                     caption="Table 9.5. Table 1, side by side with the paper.",
-                     classes=tuple("good" if b["agree"] else "bad" for b in bd["table1"])))
-    out.append(Table(("method", "sigma (m)", "paper", "today: within / between",
-                      "best: within / between", "median D_min within, today / best (m)"),
-                     tuple((a["method"], _g(a["sigma"]), a["paper"],
-                            f"{a['ours_within']} / {a['ours']}",
-                            f"{b['ours_within']} / {b['ours']}",
-                            f"{_g(a['median_d_min_within'], 3)} / "
-                            f"{_g(b['median_d_min_within'], 3)}")
-                           for a, b in zip(nd["table2"], bd["table2"], strict=True)),
-                     caption="Table 9.6. Table 2 by both readings of D_min, side by side with "
-                     "the paper.",
-                     classes=tuple("good" if b["agree_within"] else "bad" for b in bd["table2"])))
-    out.append(Table(("claim", "today's readings", "best found"),
-                     tuple((a["claim"], "holds" if a["holds"] else "does not hold",
-                            "holds" if b["holds"] else "does not hold")
-                           for a, b in zip(nd["claims"], bd["claims"], strict=True)),
-                     caption="Table 9.7. The prose claims."))
-    out.append(Table(("figure", "paper", "today's readings", "best found"),
-                     tuple((a["case"], a["expected"], a["ours"], b["ours"])
-                           for a, b in zip(nd["showcase"], bd["showcase"], strict=True)),
-                     caption="Table 9.8. The showcase encounters."))
+    today, best_items = doc["nominal_items"], doc["best_items"]
+    changed = [item for item in today if today[item] is not best_items.get(item)]
+    out.append(Table(("item", "today's readings", "best found"),
+                     tuple((item, AGREE_TEXT[today[item]], AGREE_TEXT[best_items.get(item)])
+                           for item in changed),
+                     caption="Table R9.5. The items whose agreement with the paper the best "
+                     "configuration changes (every other item is the same under both; today's "
+                     "are in sections 7 and 8).",
+                     classes=tuple(AGREE_CLASS[best_items.get(item)] for item in changed)))
     return out
 
 
 def _audit_verdicts(doc: dict) -> list[Block]:
-    """The verdict on each item of section 5 (Table 9.9)."""
+    """The verdict on each item of section 5 (Table R9.6)."""
     out: list[Block] = []
     verdicts = doc["verdicts"]
     out.append(Para(
@@ -713,18 +809,19 @@ def _audit_verdicts(doc: dict) -> list[Block]:
     out.append(Table(("item", "verdict", "configurations reproducing it"),
                      tuple((v["item"], v["verdict"], f"{v['reproduced_by']} of "
                             f"{v['configurations']}") for v in verdicts),
-                     caption="Table 9.9. The verdict on each item of section 5."))
+                     caption="Table R9.6. The verdict on each item of section 5."))
     out.append(Code("swarmstab reproduce readings --out DIR --jobs 2 --json\n"
                     "swarmstab reproduce readings --quick --out DIR --jobs 2"))
     return out
 
 
-def readings_section() -> list[Block]:
-    rows = tuple((e.equation, e.derived) for e in derive_errata() if e.verdict == "ambiguous")
+def readings_section(items: list[ErratumResult]) -> list[Block]:
+    rows = tuple((f"[{e.equation}](#{erratum_anchor(e.equation)})", e.derived)
+                 for e in items if e.verdict == "ambiguous")
     return [
         Heading(2, "12. Readings chosen for each ambiguity"),
         Table(("item", "our reading"), rows,
-              caption="Table 12.1. The reading chosen for each ambiguous item."),
+              caption="Table R12.1. The reading chosen for each ambiguous item."),
         Para("Simulator choices where the paper is silent are documented on the fields of "
              "`swarmstab.stability.scenario.Scenario` (gain, group sizes, spread, collision "
              "radius, limits, cohesion zone, avoidance reference)."),
@@ -763,25 +860,29 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
     version = store.code_version()
     sizes = "; ".join(f"{name} {store.describe_sizes(name, rows)}"
                       for name, rows in results.items())
-    numerical = (settle_erratum(results["census"], results["orbits"]),
-                 audit_erratum(results["readings"][0]))
+    tex = derived.latex(results["derivation"])
+    fields = ErratumResult.__dataclass_fields__
+    items = [*(ErratumResult(**{f: r[f] for f in fields})
+               for r in derived.errata(results["derivation"])),
+             settle_erratum(results["census"], results["orbits"]),
+             audit_erratum(results["readings"][0])]
+    backends, backends_table = backends_section(results["backends"], store.backend())
     sections: list[Block] = [
-        *model_section(), *relative_section(),
-        *errata_section(numerical),
-        *linear_section(),
-        *nuav_section(), *validation_section(results, fig_dir),
+        *model_section(tex), *relative_section(tex),
+        *errata_section(items),
+        *linear_section(tex),
+        *nuav_section(tex), *validation_section(results, fig_dir),
         *reproduction_section(results, fig_dir),
-        *backends_section(results["backends"], store.backend()),
+        *backends,
         *encounters_section(results["encounters"], fig_dir),
         *audit_section(results["readings"][0], fig_dir),
         *attractors_section(results, fig_dir),
-        *safety_section(results["safety"], results["sensor-range"], fig_dir),
-        *readings_section(),
+        *safety_section(results["safety"], results["sensor-range"], fig_dir, tex),
+        *readings_section(items),
     ]
     from swarmstab.validation.reproduce import claims_summary
 
-    findings = findings_section(results, (*derive_errata(), *numerical),
-                                claims_summary(results), sections)
+    findings = findings_section(results, tuple(items), claims_summary(results), sections)
     blocks: list[Block] = [
         Heading(1, TITLE),
         Para("Built from the code by `swarmstab report`; every equation is `sympy.latex` of a "
@@ -792,6 +893,8 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
         *findings,
         Contents(),
         *sections,
+        Heading(2, "Appendix: long tables"),
+        table1_appendix(results["table1"]), fig14_appendix(results["fig14"]), backends_table,
         Heading(2, "Build"),
         Para(f"Result sizes: {sizes}. Simulations: the {store.backend()} backend. Every result "
              "comes from the results store (`validation/results/`), keyed by the code of the "

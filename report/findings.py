@@ -1,10 +1,13 @@
 """The report's first section, "Findings": one line per equation and claim of the paper that the
 report checks, with its verdict (holds, fails, inconclusive, or a reading where the paper is
 ambiguous), the number behind it and a link to the section that shows it. Every line is made
-from the same objects and rows as the sections it links to."""
+from the same objects and rows as the sections it links to; a row's three-valued verdict
+(``True``, ``False``, ``None`` where a 95 % interval straddles its threshold) is the
+experiment's own (:func:`swarmstab.validation.census.majority`)."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Sequence
 
 from swarmstab.derivations.errata import ErratumResult
@@ -16,20 +19,17 @@ PAPER = ("*Collision avoidance between UAV clusters using swarm intelligence tec
 #: An errata verdict as a finding.
 ERRATA_FINDING = {"agrees": "holds", "typo": "fails (typo)", "error": "fails",
                   "ambiguous": "ambiguous (reading chosen)"}
-#: The threshold of a success fraction (the majority of the runs).
-MAJORITY = 0.5
+#: A three-valued verdict of a result row (``True``, ``False``, ``None``) as a finding.
+VERDICT = {True: "holds", False: "fails", None: "inconclusive"}
 
 
 def _g(x: float | None, digits: int = 3) -> str:
     return "-" if x is None else f"{float(x):.{digits}g}"
 
 
-def interval_verdict(fraction: float, low: float, high: float, want_majority: bool) -> str:
-    """``holds``/``fails`` when the 95 % interval lies on one side of :data:`MAJORITY`,
-    ``inconclusive`` when it straddles it."""
-    if low < MAJORITY < high:
-        return "inconclusive"
-    return "holds" if (fraction >= MAJORITY) == want_majority else "fails"
+def erratum_anchor(label: str) -> str:
+    """The HTML id of an errata item: ``eq-32``, ``eq-section-4-3``."""
+    return "eq-" + re.sub(r"[^a-z0-9]+", "-", label.lower()).strip("-")
 
 
 def _link(text: str, blocks: Sequence[Block], prefix: str) -> str:
@@ -46,46 +46,44 @@ def _claim_rows(claims: list[dict], link: Callable[[str, str], str]) -> list[Row
     rows: list[Row] = []
     for c in claims:
         interval = c.get("interval")
+        value = c["measured"]
         if interval:
-            want = ">=" in c["criterion"]
-            verdict = interval_verdict(float(c["measured"]), interval[0], interval[1], want)
-            measured = f"{_g(c['measured'])} [{_g(interval[0])}, {_g(interval[1])}]"
+            measured = f"{_g(value)} [{_g(interval[0])}, {_g(interval[1])}]"
         else:
-            verdict = "holds" if c["holds"] else "fails"
-            value = c["measured"]
             measured = ("none" if value is None else ", ".join(_g(v) for v in value)
                         if isinstance(value, list) else _g(value))
-        rows.append((c["source"], f"{measured} ({c['criterion']})", verdict,
+        rows.append((c["source"], f"{measured} ({c['criterion']})", VERDICT[c["holds"]],
                      link("7.5", "7.5 ")))
     return rows
+
+
+def _tally(flags: Sequence[bool | None]) -> tuple[str, str]:
+    """``agrees in a, differs in b, inconclusive in c`` and the overall verdict: holds when
+    all agree, fails when one differs, else inconclusive."""
+    a, b, c = (sum(1 for f in flags if f is v) for v in (True, False, None))
+    verdict = "holds" if a == len(flags) else "fails" if b else "inconclusive"
+    return f"agrees in {a}, differs in {b}, inconclusive (interval across 0.5) in {c}", verdict
 
 
 def _table_rows(res: dict, link: Callable[[str, str], str]) -> list[Row]:
     t1, t2, enc = res["table1"], res["table2"], res["encounters"]
     rows: list[Row] = []
-    agree1 = sum(1 for r in t1 if r["agree"])
-    rows.append((f"Table 1: the outcome class of {len(t1)} cells (Z_D, scheme)",
-                 f"our majority class agrees in {agree1} of {len(t1)}",
-                 "holds" if agree1 == len(t1) else "fails", link("7.1", "7.1 ")))
+    text, verdict = _tally([r["agree"] for r in t1])
+    rows.append((f"Table 1: the outcome class of {len(t1)} cells (Z_D, scheme), the paper's "
+                 "class in most runs", text, verdict, link("7.1", "7.1 ")))
     for suffix, what in (("_within", "the paper's within-group D_min"),
                          ("", "the between-group D_min")):
-        verdicts = []
-        for r in t2:
-            ours = interval_verdict(r[f"success_fraction{suffix}"], r[f"ci_low{suffix}"],
-                                    r[f"ci_high{suffix}"], True)
-            paper = r["paper"] == "Yes"
-            verdicts.append("inconclusive" if ours == "inconclusive" else
-                            "holds" if (ours == "holds") == paper else "fails")
-        n_ok, n_inc = verdicts.count("holds"), verdicts.count("inconclusive")
-        rows.append((f"Table 2: success of {len(t2)} cells (method, sigma), by {what}",
-                     f"agrees in {n_ok}, differs in {verdicts.count('fails')}, inconclusive "
-                     f"(interval across 0.5) in {n_inc}",
-                     "holds" if n_ok == len(t2) else "inconclusive"
-                     if n_ok + n_inc == len(t2) else "fails", link("7.2", "7.2 ")))
-    agree_e = sum(1 for r in enc if r["agree"])
-    rows.append((f"Trajectory figures: the outcome their prose states ({len(enc)} figures)",
-                 f"ours agrees in {agree_e} of {len(enc)}",
-                 "holds" if agree_e == len(enc) else "fails", link("8", "8. ")))
+        text, verdict = _tally([r[f"agree{suffix}"] for r in t2])
+        rows.append((f"Table 2: success of {len(t2)} cells (method, sigma), by {what}", text,
+                     verdict, link("7.2", "7.2 ")))
+    agree = sum(1 for r in enc if r["agree"])
+    outcome = sum(1 for r in enc if r["agree_outcome"])
+    colliding = sum(1 for r in enc if r["collisions_within"])
+    rows.append((f"Trajectory figures ({len(enc)}): the outcome their prose states, with no "
+                 "collision within a group (the paper: a non-zero D_min ensures none)",
+                 f"the outcome agrees in {outcome}; UAVs of one group collide in {colliding}; "
+                 f"both hold in {agree} of {len(enc)}",
+                 "holds" if agree == len(enc) else "fails", link("8", "8. ")))
     return rows
 
 
@@ -101,7 +99,8 @@ def findings_section(res: dict, errata: Sequence[ErratumResult], claims: list[di
         return text if len(text) < 160 else text[:157] + "..."
 
     rows: list[Row] = [(f"({e.equation})" if e.equation[0].isdigit() else e.equation, finding(e),
-             ERRATA_FINDING[e.verdict], link("3", "3. ")) for e in errata]
+             ERRATA_FINDING[e.verdict], f"[3: item](#{erratum_anchor(e.equation)})")
+                       for e in errata]
     rows += _claim_rows(claims, link)
     rows += _table_rows(res, link)
     counts = {v: sum(1 for r in rows if r[2].startswith(v))
@@ -115,11 +114,11 @@ def findings_section(res: dict, errata: Sequence[ErratumResult], claims: list[di
              "interval contains 0.5 is inconclusive: its seeds cannot tell success from "
              "failure."),
         Table(("item", "what we find", "verdict", "section"), tuple(rows),
-              caption="Table 0.1. The paper's equations and claims, checked.",
+              caption="Table R0.1. The paper's equations and claims, checked.",
               widths=(18, 58, 12, 12),
               classes=tuple("good" if r[2] == "holds" else "bad" if r[2].startswith("fails")
                             else "" for r in rows)),
     ]
 
 
-__all__ = ["ERRATA_FINDING", "MAJORITY", "PAPER", "findings_section", "interval_verdict"]
+__all__ = ["ERRATA_FINDING", "PAPER", "VERDICT", "erratum_anchor", "findings_section"]

@@ -33,6 +33,7 @@ class Para:
 @dataclass(frozen=True)
 class Math:
     latex: str
+    anchor: str = ""  # an HTML id, for links to a numbered equation
 
 
 @dataclass(frozen=True)
@@ -44,12 +45,14 @@ class Table:
     widths: tuple[int, ...] = ()
     #: per row: a CSS class for the HTML (``good``, ``bad`` ...), or ""
     classes: tuple[str, ...] = ()
+    anchor: str = ""  # derived from the caption's number ("Table R6.2.") when empty
 
 
 @dataclass(frozen=True)
 class Figure:
     path: str  # relative to the report directory
     caption: str
+    anchor: str = ""  # derived from the caption's number ("Figure R6.1.") when empty
 
 
 @dataclass(frozen=True)
@@ -59,15 +62,38 @@ class Code:
 
 @dataclass(frozen=True)
 class Contents:
-    """The table of contents: every level-2 heading of the document, linked."""
+    """The table of contents: the document's headings of ``levels`` (sections and their
+    subsections), linked and nested; the headings carry their own numbers."""
 
-    levels: tuple[int, ...] = field(default=(2,))
+    levels: tuple[int, ...] = field(default=(2, 3))
 
 
-Block = Heading | Para | Math | Table | Figure | Code | Contents
-_INLINE = re.compile(r"\$([^$]+)\$|`([^`]+)`|\[([^\]]+)\]\(#([\w-]+)\)")
+@dataclass(frozen=True)
+class Item:
+    """Blocks that belong together (one errata item), set off by a rule in the HTML; ``cls``
+    colours the rule (``good``, ``bad`` or "")."""
+
+    blocks: tuple[Heading | Para | Math | Code, ...]
+    cls: str = ""
+
+
+Block = Heading | Para | Math | Table | Figure | Code | Contents | Item
+_INLINE = re.compile(r"\$([^$]+)\$|`([^`]+)`|\[([^\]]+)\]\(#([\w-]+)\)|\*\*([^*]+)\*\*")
 #: LaTeX longer than this in a table cell is folded into ``<details>`` in the HTML.
 FOLD_LENGTH = 160
+#: Display math longer than this is set smaller (class ``long``), so that it fits the page.
+LONG_MATH = 180
+#: A caption's own number: ``Table R6.2.`` or ``Figure R8.1.`` (the report's, apart from the
+#: paper's numbers).
+_NUMBERED = re.compile(r"^(Table|Figure) (R[\d.]*\d[a-z]?)\b")
+
+
+def caption_anchor(caption: str) -> str:
+    """The HTML id of a numbered caption (``Table R6.2. ...`` -> ``table-r6-2``), or ``""``."""
+    m = _NUMBERED.match(caption)
+    if m is None:
+        return ""
+    return f"{m.group(1).lower()}-{m.group(2).lower().replace('.', '-')}"
 
 
 def anchor_of(h: Heading) -> str:
@@ -106,6 +132,8 @@ def _inline_html(text: str) -> str:
             parts.append(_mathml(m.group(1), display=False))
         elif m.group(2) is not None:
             parts.append(f"<code>{html.escape(m.group(2))}</code>")
+        elif m.group(5) is not None:
+            parts.append(f"<strong>{html.escape(m.group(5))}</strong>")
         else:  # a link within the page: [text](#anchor)
             parts.append(f"<a href='#{m.group(4)}'>{html.escape(m.group(3))}</a>")
         last = m.end()
@@ -113,14 +141,14 @@ def _inline_html(text: str) -> str:
     return "".join(parts)
 
 
-def _cell_html(text: str) -> str:
-    """A table cell; long LaTeX folds into ``<details>`` with a plain-text summary."""
+def _cell_html(text: str, header: str) -> str:
+    """A table cell; long LaTeX folds into ``<details>``, its summary naming what it holds
+    (the column's header)."""
     latex = "".join(m.group(1) or "" for m in _INLINE.finditer(text))
     if len(latex) > FOLD_LENGTH:
-        words = re.sub(r"\$[^$]*\$", "…", text).strip()
-        summary = words if words and words != "…" else "expression"
-        return (f"<details><summary>{html.escape(summary[:60])} "
-                f"({len(latex)} characters of LaTeX)</summary>{_inline_html(text)}</details>")
+        what = re.sub(r"\$[^$]*\$|`[^`]*`", "", header).strip() or "expression"
+        return (f"<details><summary>show the {html.escape(what)}</summary>"
+                f"{_inline_html(text)}</details>")
     return _inline_html(text)
 
 
@@ -128,18 +156,24 @@ def _md_cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def _flat(blocks: list[Block]) -> list[Block]:
+    """The blocks with every :class:`Item` replaced by its own blocks."""
+    return [x for b in blocks for x in (b.blocks if isinstance(b, Item) else (b,))]
+
+
 def _headings(blocks: list[Block], levels: tuple[int, ...]) -> list[Heading]:
-    return [b for b in blocks if isinstance(b, Heading) and b.level in levels]
+    return [b for b in _flat(blocks) if isinstance(b, Heading) and b.level in levels]
 
 
 def to_markdown(blocks: list[Block]) -> str:
     """GitHub-flavoured Markdown with ``$$`` display math."""
     out: list[str] = []
-    for b in blocks:
+    for b in _flat(blocks):
         if isinstance(b, Heading):
             out.append("#" * b.level + " " + b.text)
         elif isinstance(b, Contents):
-            out.append("\n".join(f"- [{h.text}](#{anchor_of(h)})"
+            top = min(b.levels)
+            out.append("\n".join(f"{'  ' * (h.level - top)}- [{h.text}](#{anchor_of(h)})"
                                  for h in _headings(blocks, b.levels)))
         elif isinstance(b, Para):
             out.append(b.text)
@@ -167,8 +201,8 @@ h1,h2,h3{line-height:1.2}h2{border-bottom:1px solid var(--rule);padding-bottom:.
  margin-top:2.2em}
 math{font-family:"STIX Two Math","Latin Modern Math","DejaVu Math TeX Gyre","Cambria Math",
  math}
-.math{overflow-x:auto;overflow-y:hidden;padding:.3em 0}
-.math math{min-width:min-content}
+.math{overflow-x:auto;overflow-y:hidden;padding:.3em 0 .5em}
+.math.long{font-size:.82em}
 code{font-family:ui-monospace,"DejaVu Sans Mono",monospace;font-size:.92em;
  background:var(--soft);padding:0 .25em;border-radius:3px}
 pre{background:var(--soft);padding:.6em .8em;border-radius:4px;overflow-x:auto}
@@ -180,14 +214,15 @@ caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}
 td,th{border:1px solid var(--rule);padding:3px 6px;vertical-align:top;
  overflow-wrap:anywhere}
 th{background:var(--soft);text-align:left}
-td math{max-width:100%;overflow-x:auto}
+td math{max-width:100%}
 tr.good td{background:var(--good)}tr.bad td{background:var(--bad)}
 details summary{cursor:pointer;color:#35507a}
 figure{margin:1em 0;break-inside:avoid;page-break-inside:avoid}
 figure svg{max-width:100%;height:auto}
 figcaption{font-size:.9rem;color:#444}
 nav.toc{background:var(--soft);padding:.5em 1em;border-radius:4px}
-nav.toc ol{margin:.2em 0}
+nav.toc ul{margin:.2em 0;padding-left:1.2em;list-style:none}
+nav.toc>ul{padding-left:0}nav.toc ul ul{font-size:.92em}
 mtable.bmatrix,mtable.pmatrix{display:inline-table;width:auto;padding:.15em .55em;
  background-repeat:no-repeat}
 mtable.bmatrix{background-image:linear-gradient(currentColor,currentColor),
@@ -197,57 +232,130 @@ mtable.bmatrix{background-image:linear-gradient(currentColor,currentColor),
  background-size:1.5px 100%,1.5px 100%,.4em 1.5px,.4em 1.5px,.4em 1.5px,.4em 1.5px;
  background-position:left top,right top,left top,left bottom,right top,right bottom}
 mtable.pmatrix{border-left:1.5px solid;border-right:1.5px solid;border-radius:.7em/50%}
-@media print{body{max-width:none;padding:0;font-size:10pt}nav.toc{display:none}
- .math{overflow:visible}details{display:block}details>*{display:block}
- tr,figure,table{break-inside:avoid;page-break-inside:avoid}
+.item{border-left:3px solid var(--rule);padding:.1em 0 .1em .9em;margin:1em 0}
+.item.good{border-color:#6cb56a}.item.bad{border-color:#d9675d}
+@media print{body{max-width:none;padding:0;font-size:10pt}
+ .math,td,table,pre{overflow:visible!important}
+ tr,figure,.math,.item h4{break-inside:avoid;page-break-inside:avoid}
+ h2,h3,h4{break-after:avoid;page-break-after:avoid}
+ details::details-content{content-visibility:visible;display:block}details>summary{display:none}
  a{color:inherit;text-decoration:none}}
 """
 
 
+def _contents_html(headings: list[Heading], top: int) -> str:
+    """Nested lists of linked headings (their own numbers shown, none added)."""
+    out, depth = [], top - 1
+    for h in headings:
+        while depth < h.level:
+            out.append("<ul>")
+            depth += 1
+        while depth > h.level:
+            out.append("</ul>")
+            depth -= 1
+        out.append(f"<li><a href='#{anchor_of(h)}'>{html.escape(h.text)}</a></li>")
+    out += ["</ul>"] * (depth - top + 1)
+    return "".join(out)
+
+
+_SVG_ID = re.compile(r"""\bid=(["'])([^"']+)\1""")
+
+
+def _unique_svg_ids(svg: str, prefix: str) -> str:
+    """Prefix every id of an inlined SVG and every reference to it (``url(#id)``,
+    ``href="#id"``), so that ids stay unique across the page (matplotlib repeats them)."""
+    ids = {m.group(2) for m in _SVG_ID.finditer(svg)}
+    if not ids:
+        return svg
+    names = "|".join(re.escape(i) for i in sorted(ids, key=len, reverse=True))
+    svg = re.sub(rf"""\bid=(["'])({names})\1""", lambda m: f"id={m.group(1)}{prefix}{m.group(2)}"
+                 f"{m.group(1)}", svg)
+    svg = re.sub(rf"url\(#({names})\)", lambda m: f"url(#{prefix}{m.group(1)})", svg)
+    return re.sub(rf"""(href=["'])#({names})(["'])""",
+                  lambda m: f"{m.group(1)}#{prefix}{m.group(2)}{m.group(3)}", svg)
+
+
+#: Opens every folded item before printing (a closed ``<details>`` prints closed), and closes
+#: those it opened afterwards.
+PRINT_SCRIPT = """<script>
+(function(){var opened=[];
+addEventListener('beforeprint',function(){document.querySelectorAll('details:not([open])')
+.forEach(function(d){d.open=true;opened.push(d);});});
+addEventListener('afterprint',function(){opened.forEach(function(d){d.open=false;});
+opened=[];});})();
+</script>"""
+
+
+def _block_html(b: Block, root: Path, document: list[Block], figures: list[int]) -> str:
+    """One block as HTML (``figures`` counts the figures so far, for their SVG ids)."""
+    if isinstance(b, Item):
+        inner = "".join(_block_html(x, root, document, figures) for x in b.blocks)
+        return f"<section class='{f'item {b.cls}'.strip()}'>{inner}</section>"
+    if isinstance(b, Heading):
+        return f"<h{b.level} id='{anchor_of(b)}'>{_inline_html(b.text)}</h{b.level}>"
+    if isinstance(b, Contents):
+        return ("<nav class='toc'><strong>Contents</strong>"
+                f"{_contents_html(_headings(document, b.levels), min(b.levels))}</nav>")
+    if isinstance(b, Para):
+        return f"<p>{_inline_html(b.text)}</p>"
+    if isinstance(b, Math):
+        cls = "math long" if len(b.latex) > LONG_MATH else "math"
+        ident = f" id='{b.anchor}'" if b.anchor else ""
+        return f"<div class='{cls}'{ident}>{_mathml(b.latex, display=True)}</div>"
+    if isinstance(b, Table):
+        cols = ""
+        if b.widths:
+            total = sum(b.widths)
+            cols = "<colgroup>" + "".join(
+                f"<col style='width:{100 * w / total:.1f}%'>" if w else "<col>"
+                for w in b.widths) + "</colgroup>"
+        caption = f"<caption>{_inline_html(b.caption)}</caption>" if b.caption else ""
+        head = "".join(f"<th>{_inline_html(h)}</th>" for h in b.header)
+        rows = []
+        for k, r in enumerate(b.rows):
+            cls = b.classes[k] if k < len(b.classes) and b.classes[k] else ""
+            attr = f" class='{cls}'" if cls else ""
+            rows.append(f"<tr{attr}>" + "".join(
+                f"<td>{_cell_html(c, h)}</td>" for c, h in zip(r, b.header, strict=True))
+                + "</tr>")
+        layout = "" if b.widths else " class='auto'"
+        anchor = b.anchor or caption_anchor(b.caption)
+        ident = f" id='{anchor}'" if anchor else ""
+        return (f"<table{layout}{ident}>{caption}{cols}<thead><tr>{head}</tr></thead>"
+                f"<tbody>{''.join(rows)}</tbody></table>")
+    if isinstance(b, Figure):
+        figures.append(1)
+        svg = (root / b.path).read_text()
+        svg = _unique_svg_ids(svg[svg.index("<svg"):], f"f{len(figures)}-")  # no XML prolog
+        anchor = b.anchor or caption_anchor(b.caption)
+        ident = f" id='{anchor}'" if anchor else ""
+        return (f"<figure{ident}>{svg}<figcaption>{_inline_html(b.caption)}</figcaption>"
+                "</figure>")
+    return f"<pre><code>{html.escape(b.text)}</code></pre>"
+
+
 def to_html(blocks: list[Block], root: Path, title: str) -> str:
     """One self-contained HTML page: MathML math, inline SVG figures, no network."""
-    body: list[str] = []
-    for b in blocks:
-        if isinstance(b, Heading):
-            body.append(f"<h{b.level} id='{anchor_of(b)}'>{html.escape(b.text)}</h{b.level}>")
-        elif isinstance(b, Contents):
-            items = "".join(f"<li><a href='#{anchor_of(h)}'>{html.escape(h.text)}</a></li>"
-                            for h in _headings(blocks, b.levels))
-            body.append(f"<nav class='toc'><strong>Contents</strong><ol>{items}</ol></nav>")
-        elif isinstance(b, Para):
-            body.append(f"<p>{_inline_html(b.text)}</p>")
-        elif isinstance(b, Math):
-            body.append(f"<div class='math'>{_mathml(b.latex, display=True)}</div>")
-        elif isinstance(b, Table):
-            cols = ""
-            if b.widths:
-                total = sum(b.widths)
-                cols = "<colgroup>" + "".join(
-                    f"<col style='width:{100 * w / total:.1f}%'>" if w else "<col>"
-                    for w in b.widths) + "</colgroup>"
-            caption = f"<caption>{_inline_html(b.caption)}</caption>" if b.caption else ""
-            head = "".join(f"<th>{_inline_html(h)}</th>" for h in b.header)
-            rows = []
-            for k, r in enumerate(b.rows):
-                cls = b.classes[k] if k < len(b.classes) and b.classes[k] else ""
-                attr = f" class='{cls}'" if cls else ""
-                rows.append(f"<tr{attr}>" + "".join(f"<td>{_cell_html(c)}</td>" for c in r)
-                            + "</tr>")
-            layout = "" if b.widths else " class='auto'"
-            body.append(f"<table{layout}>{caption}{cols}<thead><tr>{head}</tr></thead>"
-                        f"<tbody>{''.join(rows)}</tbody></table>")
-        elif isinstance(b, Figure):
-            svg = (root / b.path).read_text()
-            svg = svg[svg.index("<svg"):]  # drop the XML prolog and doctype
-            body.append(f"<figure>{svg}<figcaption>{_inline_html(b.caption)}</figcaption>"
-                        "</figure>")
-        elif isinstance(b, Code):
-            body.append(f"<pre><code>{html.escape(b.text)}</code></pre>")
+    figures: list[int] = []
+    body = [_block_html(b, root, blocks, figures) for b in blocks]
     return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
             "<meta name='viewport' content='width=device-width, initial-scale=1'>"
-            f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>\n"
-            + "\n".join(body) + "\n</body></html>\n")
+            f"<title>{html.escape(title)}</title><style>{STYLE}</style>{PRINT_SCRIPT}"
+            "</head><body>\n" + "\n".join(body) + "\n</body></html>\n")
 
 
-__all__ = ["Block", "Code", "Contents", "Figure", "Heading", "Math", "Para", "Table",
-           "anchor_of", "to_html", "to_markdown"]
+__all__ = [
+    "Block",
+    "Code",
+    "Contents",
+    "Figure",
+    "Heading",
+    "Item",
+    "Math",
+    "Para",
+    "Table",
+    "anchor_of",
+    "caption_anchor",
+    "to_html",
+    "to_markdown",
+]

@@ -9,8 +9,6 @@ from pathlib import Path
 
 import numpy as np
 
-from swarmstab.derivations.encounter import derive_encounter
-from swarmstab.derivations.symbols import to_latex
 from swarmstab.report.render import Block, Code, Figure, Heading, Math, Para, Table
 from swarmstab.support.outputs import write_atomic
 
@@ -48,9 +46,10 @@ def _mean(rows: list[dict], key: str) -> float | None:
     return float(np.mean(vals)) if vals else None
 
 
-def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> list[Block]:
-    """The section's blocks; its figures are written into ``fig_dir``."""
-    enc = derive_encounter()
+def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path,
+                   tex: dict[str, str]) -> list[Block]:
+    """The section's blocks; its figures are written into ``fig_dir``; ``tex`` holds the
+    derived encounter (:mod:`swarmstab.validation.derived`)."""
     sets = [r for r in rows if r["kind"] == "unsafe-set"]
     pairs = [r for r in rows if r["kind"] == "pairs"]
     swarm = [r for r in rows if r["kind"] in dict(KINDS)]
@@ -71,8 +70,7 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
              "relative to the line of sight, the planar case of (32)-(33), which it matches "
              "exactly), in turn radii V^2/eta_max and time units V/eta_max, with UAV 2 at "
              "speed ratio s and controls u_1, u_2 in [-1, 1]:"),
-        *[Math(f"{n} = {to_latex(e)}") for n, e in zip(names, enc.nondimensional,
-                                                          strict=True)],
+        *[Math(f"{n} = {tex[f'encounter.{i}']}") for i, n in enumerate(names)],
         Para("The backward reachable tube of the collision set r <= r_c is computed by "
              "Hamilton-Jacobi reachability (hj_reachability, WENO5 and TVD-RK3) in three "
              "modes: cooperative (both UAVs steer to avoid), non-cooperative (UAV 2 holds its "
@@ -94,7 +92,7 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
     out.append(Table(("mode", "head-on distance (m)", "exact (m)", "guaranteed range (m)",
                       "grid error bound (m)", "observed order", "head-on on the three grids "
                       "(m)", "tube stops growing after (s)", "grids"), tuple(table_rows),
-                     caption="Table 11.1. The unsafe sets at V = 20 m/s, eta_max = 0.5 g, "
+                     caption="Table R11.1. The unsafe sets at V = 20 m/s, eta_max = 0.5 g, "
                      "R_c = 10 m."))
     for r in sets:
         path = fig_dir / f"safety_{r['mode']}.svg"
@@ -137,7 +135,7 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
         tuple((r["case"], str(r["runs"]), str(r["collisions_within"]),
                f"{_g(r['collision_fraction'], 3)} [{_g(r['ci_low'], 3)}, {_g(r['ci_high'], 3)}]",
                _g(r["d_min_within"], 4)) for r in pairs),
-        caption="Table 11.2. Pairs: the filter against each mode's worst other UAV, and the "
+        caption="Table R11.2. Pairs: the filter against each mode's worst other UAV, and the "
         "adversarial set from inside (a high fraction: the set is tight)."))
     agg = []
     for kind, label in KINDS:
@@ -162,7 +160,7 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
                       "smallest D_min within (m)",
                       "smallest D_min between (m)", "override fraction", "mean C_max (m)",
                       "mean heading deviation (deg)"), tuple(agg),
-                     caption="Table 11.3. Swarms: every Table 1 and Table 2 cell and every "
+                     caption="Table R11.3. Swarms: every Table 1 and Table 2 cell and every "
                      "preset, and the stress scenarios, with the filter off and on."))
     on = [r for r in swarm if r["safety"] == "hj"]
     left = [r for r in on if r["runs_with_collision_within"] or r["runs_with_collision_between"]]
@@ -189,7 +187,7 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path) -> 
             "fractions of the classes C / CA / GCA go from "
             + " / ".join(_g(frac["none"][c], 3) for c in ("C", "CA", "GCA")) + " (rules alone) "
             "to " + " / ".join(_g(frac["hj"][c], 3) for c in ("C", "CA", "GCA"))
-            + " (with the filter); C_max and the heading deviation are in Table 11.3."))
+            + " (with the filter); C_max and the heading deviation are in Table R11.3."))
     out.append(Code("swarmstab safety --mode cooperative --json\n"
                     "swarmstab validate safety --out DIR --jobs 2"))
     return out

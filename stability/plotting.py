@@ -7,6 +7,7 @@ where matplotlib's backend and the files' deterministic bytes are set."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -42,66 +43,139 @@ PARAMETER_LABELS = {"V": "V (m/s)", "V2": "V2, speed of UAV 2 (m/s)",
                     "eta_max": "eta_H_max (m/s^2)"}
 
 
-def _trajectory_panel(ax, result: SimulationResult, run: int, vertical: bool, colours) -> None:
+@dataclass(frozen=True)
+class Track:
+    """What a trajectory figure draws of one run: ``times`` (F,), ``positions`` (F, N, dims),
+    the final ``heading`` and ``pitch`` (N,), each UAV's ``group`` (N,), and the series
+    ``c_max`` and ``d_min_within`` (F, groups) and ``d_min_between`` (F,) (NaN where undefined);
+    the scenario's ``name``, group ``names``, ``collision_radius`` and ``seed``."""
+
+    times: np.ndarray
+    positions: np.ndarray
+    heading: np.ndarray
+    pitch: np.ndarray
+    group: np.ndarray
+    c_max: np.ndarray
+    d_min_within: np.ndarray
+    d_min_between: np.ndarray
+    name: str
+    names: tuple[str, ...]
+    collision_radius: float
+    seed: int
+
+    @classmethod
+    def of(cls, result: SimulationResult, run: int = 0) -> Track:
+        """Run ``run`` of a simulation."""
+        sc, S = result.scenario, result.states[run]
+        return cls(times=result.times, positions=S[:, :, :sc.dims], heading=S[-1, :, 3],
+                   pitch=S[-1, :, 4], group=result.group,
+                   c_max=result.series["c_max"][run],
+                   d_min_within=result.series["d_min_within"][run],
+                   d_min_between=result.series["d_min_between"][run], name=sc.name,
+                   names=tuple(g.name for g in sc.groups),
+                   collision_radius=sc.collision_radius, seed=result.seeds[run])
+
+    @classmethod
+    def from_row(cls, track: dict, name: str, names: tuple[str, ...], collision_radius: float,
+                 seed: int) -> Track:
+        """A stored track (the lists of :func:`swarmstab.validation.reproduce.track`)."""
+        def arr(key: str) -> np.ndarray:
+            return np.array(track[key], dtype=float)  # None -> nan
+
+        return cls(times=arr("times"), positions=arr("positions"), heading=arr("heading"),
+                   pitch=arr("pitch"), group=np.array(track["group"], dtype=int),
+                   c_max=arr("c_max"), d_min_within=arr("d_min_within"),
+                   d_min_between=arr("d_min_between"), name=name, names=names,
+                   collision_radius=collision_radius, seed=seed)
+
+
+def _trajectory_panel(ax, track: Track, vertical: bool, colours) -> None:
     """Paths of every UAV with start (circle) and end (arrow-head along the heading) markers."""
-    sc = result.scenario
-    S = result.states[run]
+    P = track.positions
     c2 = 2 if vertical else 1
-    for g_index, g in enumerate(sc.groups):
-        members = np.nonzero(result.group == g_index)[0]
+    for g_index, name in enumerate(track.names):
+        members = np.nonzero(track.group == g_index)[0]
         c = colours[g_index % len(colours)]
         for n_i, i in enumerate(members):
-            ax.plot(S[:, i, 0], S[:, i, c2], color=c, lw=0.8,
-                    label=f"group {g.name}" if n_i == 0 else None)
-        ax.plot(S[0, members, 0], S[0, members, c2], "o", ms=4, mfc="white", mec=c,
+            ax.plot(P[:, i, 0], P[:, i, c2], color=c, lw=0.8,
+                    label=f"group {name}" if n_i == 0 else None)
+        ax.plot(P[0, members, 0], P[0, members, c2], "o", ms=4, mfc="white", mec=c,
                 label="start" if g_index == 0 else None)
-        psi, theta = S[-1, members, 3], S[-1, members, 4]
+        psi, theta = track.heading[members], track.pitch[members]
         u = np.cos(theta) * np.cos(psi)
         v = np.sin(theta) if vertical else np.cos(theta) * np.sin(psi)
-        ax.quiver(S[-1, members, 0], S[-1, members, c2], u, v, color=c, angles="xy",
+        ax.quiver(P[-1, members, 0], P[-1, members, c2], u, v, color=c, angles="xy",
                   scale=25, width=0.006, headwidth=4, label="end, heading" if g_index == 0
                   else None)
 
 
-def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
-    """Trajectories (x-y, and x-z in 3D) with start and end markers, C_max and the
-    between-group D_min against time, and the within-group D_min on an axis of its own
-    (logarithmic: it is metres where the others are hundreds of metres)."""
+#: The panels of a trajectory figure, in order (their letters are (a), (b), ...).
+def track_panels(dims: int, groups: int) -> list[str]:
+    """The titles of :func:`plot_track`'s panels for ``dims`` and ``groups``."""
+    return (["trajectories, x-y"] + (["altitude, x-z"] if dims == 3 else [])
+            + ["C_max of each group"]
+            + (["D_min between groups"] if groups > 1 else []) + ["D_min within groups"])
+
+
+def plot_track(track: Track, path: Path) -> None:
+    """A trajectory figure in the layout of the paper's Figures 5-13, one panel each
+    (:func:`track_panels`): the paths (x-y, and x-z in 3D) with start and end markers, each
+    group's C_max, the closest approach between groups (when there are two), and the
+    within-group D_min (logarithmic: it is metres where the others are hundreds of metres),
+    each with the collision radius."""
     plt = pyplot()
-    sc = result.scenario
-    panels = 4 if sc.dims == 3 else 3
-    fig, axes = plt.subplots(1, panels, figsize=(5.0 * panels, 4.6))
+    dims = track.positions.shape[2]
+    titles = track_panels(dims, len(track.names))
+    cols = 2 if len(titles) == 4 else min(3, len(titles))  # legible at a page's width
+    rows = -(-len(titles) // cols)
+    fig, grid = plt.subplots(rows, cols, figsize=(4.6 * cols, 4.1 * rows), squeeze=False)
+    axes = list(grid.ravel())
+    for spare in axes[len(titles):]:
+        spare.remove()
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    _trajectory_panel(axes[0], result, run, False, colours)
-    axes[0].set(xlabel="x (m)", ylabel="y (m)", title=f"{sc.name}: trajectories (seed "
-                f"{result.seeds[run]})")
+    letters = "abcdefgh"
+    _trajectory_panel(axes[0], track, False, colours)
+    axes[0].set(xlabel="x (m)", ylabel="y (m)")
     axes[0].set_aspect("equal", adjustable="datalim")
-    axes[0].legend(loc="best", fontsize=7)
-    if sc.dims == 3:
-        _trajectory_panel(axes[1], result, run, True, colours)
-        axes[1].set(xlabel="x (m)", ylabel="z (m)", title="altitude")
-    t = result.times
-    ax = axes[-2]
-    for g_index, g in enumerate(sc.groups):
-        c = colours[g_index % len(colours)]
-        ax.plot(t, result.series["c_max"][run, :, g_index], color=c, ls="--",
-                label=f"C_max {g.name}")
-    if len(sc.groups) > 1:
-        ax.plot(t, result.series["d_min_between"][run], color="k", label="D_min between groups")
-    ax.axhline(sc.collision_radius, color="r", lw=0.7, ls=":", label="collision radius")
-    ax.set(xlabel="t (s)", ylabel="distance (m)", title="C_max and D_min between groups")
-    ax.legend(loc="best", fontsize=7)
-    ax = axes[-1]
-    for g_index, g in enumerate(sc.groups):
-        c = colours[g_index % len(colours)]
-        d = result.series["d_min_within"][run, :, g_index]
+    k = 1
+    if dims == 3:
+        _trajectory_panel(axes[1], track, True, colours)
+        axes[1].set(xlabel="x (m)", ylabel="z (m)")
+        k = 2
+    t = track.times
+    ax = axes[k]
+    for g_index, name in enumerate(track.names):
+        ax.plot(t, track.c_max[:, g_index], color=colours[g_index % len(colours)],
+                label=f"C_max {name}")
+    ax.set(xlabel="t (s)", ylabel="C_max (m)")
+    k += 1
+    if len(track.names) > 1:
+        ax = axes[k]
+        ax.plot(t, track.d_min_between, color="k", label="D_min between groups")
+        ax.axhline(track.collision_radius, color="r", lw=0.8, ls=":", label="collision radius")
+        ax.set(xlabel="t (s)", ylabel="distance (m)")
+        k += 1
+    ax = axes[k]
+    for g_index, name in enumerate(track.names):
+        d = track.d_min_within[:, g_index]
         if np.all(np.isfinite(d)):
-            ax.plot(t, np.maximum(d, 1e-3), color=c, label=f"D_min within {g.name}")
-    ax.axhline(sc.collision_radius, color="r", lw=0.7, ls=":", label="collision radius")
-    ax.set(xlabel="t (s)", ylabel="distance (m)", yscale="log", title="D_min within groups")
-    ax.legend(loc="best", fontsize=7)
-    fig.tight_layout()
+            ax.plot(t, np.maximum(d, 1e-3), color=colours[g_index % len(colours)],
+                    label=f"D_min within {name}")
+    ax.axhline(track.collision_radius, color="r", lw=0.8, ls=":", label="collision radius")
+    ax.set(xlabel="t (s)", ylabel="distance (m)", yscale="log")
+    for letter, title, ax in zip(letters, titles, axes, strict=False):
+        ax.set_title(f"({letter}) {title}", fontsize=11)
+        ax.legend(loc="best", fontsize=9, framealpha=0.85)
+    fig.suptitle(f"{track.name} (seed {track.seed})", fontsize=11)
+    # fixed margins (tight_layout would draw the figure once more only to measure it)
+    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.07, top=0.91, wspace=0.3,
+                        hspace=0.32)
     save_figure(fig, path)
+
+
+def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
+    """:func:`plot_track` of run ``run`` of a simulation."""
+    plot_track(Track.of(result, run), path)
 
 
 def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "poles") -> None:
@@ -200,6 +274,81 @@ def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xla
             ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2)
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_root_locus(path: Path, loci: dict[str, list]) -> None:
+    """The root locus: the eigenvalues of :func:`plot_loci`'s sweeps in the complex plane,
+    one panel per swept parameter, coloured by its value, with an arrow from the first to the
+    last value along each branch (branches matched by sorting the spectrum)."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(loci), figsize=(4.8 * len(loci), 4.4), squeeze=False)
+    for ax, (name, rows) in zip(axes[0], loci.items(), strict=True):
+        rows = [r for r in rows if r.exists]
+        if not rows:
+            continue
+        values = np.array([r.value for r in rows])
+        spectra = [np.sort_complex(np.array([complex(*e) for e in r.eigenvalues])) for r in rows]
+        width = min(len(e) for e in spectra)
+        branches = np.array([e[:width] for e in spectra])  # (values, branch)
+        for b in range(width):
+            ax.plot(branches[:, b].real, branches[:, b].imag, color="0.75", lw=0.6, zorder=1)
+        points = ax.scatter(branches.real.ravel(), branches.imag.ravel(),
+                            c=np.repeat(values, width), cmap="viridis", s=12, zorder=2)
+        for b in range(width):
+            a, z = branches[0, b], branches[-1, b]
+            if abs(z - a) > 1e-9:
+                ax.annotate("", xy=(z.real, z.imag), xytext=(a.real, a.imag),
+                            arrowprops={"arrowstyle": "->", "color": "0.4", "lw": 0.6})
+        fig.colorbar(points, ax=ax, label=PARAMETER_LABELS.get(name, name))
+        ax.axvline(0, color="k", lw=0.6)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set(xlabel="Re(lambda) (1/s)", ylabel="Im(lambda) (1/s)", title=f"root locus over "
+               f"{name}")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_orbit(path: Path, t: np.ndarray, x: np.ndarray, y: np.ndarray, title: str) -> None:
+    """A periodic orbit of n UAVs: their paths in the plane over one period of the pair
+    distances (start: circles), and every pair distance against time."""
+    plt = pyplot()
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4.4))
+    n = x.shape[1]
+    for i in range(n):
+        a.plot(x[:, i], y[:, i], lw=0.9, label=f"UAV {i + 1}")
+        a.plot(x[0, i], y[0, i], "o", ms=4, mfc="white", color=a.lines[-1].get_color())
+    a.set(xlabel="x (m)", ylabel="y (m)", title="(a) paths over one period")
+    a.set_aspect("equal", adjustable="datalim")
+    a.legend(fontsize=8)
+    for i in range(n):
+        for j in range(i + 1, n):
+            b.plot(t, np.hypot(x[:, i] - x[:, j], y[:, i] - y[:, j]), lw=0.9,
+                   label=f"UAVs {i + 1}-{j + 1}")
+    b.set(xlabel="t (s)", ylabel="distance (m)", title="(b) pair distances")
+    b.legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_distributions(path: Path, groups: dict[str, np.ndarray], xlabel: str, ylabel: str,
+                       title: str) -> None:
+    """Every value of each group as a point (a strip, jittered deterministically), with its
+    median and quartiles: a bimodal outcome shows as two clusters, not as a mean and a
+    standard deviation."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.42 * len(groups)), 4.4))
+    for k, values in enumerate(groups.values()):
+        v = np.asarray(values, float)
+        jitter = (np.arange(len(v)) % 7 - 3) * 0.05
+        ax.plot(k + jitter, v, ".", color="C0", ms=4, alpha=0.7)
+        q1, med, q3 = np.percentile(v, [25, 50, 75])
+        ax.plot([k - 0.3, k + 0.3], [med, med], color="C3", lw=1.6)
+        ax.plot([k, k], [q1, q3], color="C3", lw=0.8)
+    ax.set_xticks(range(len(groups)), list(groups), rotation=60, fontsize=7, ha="right")
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     fig.tight_layout()
     save_figure(fig, path)
 

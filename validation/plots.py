@@ -82,7 +82,8 @@ def plot_census(path: Path, rows: list[dict]) -> None:
 def plot_table1_grid(path: Path, rows: list[dict]) -> None:
     """Table 1 as a grid, Z_D by scheme: ours (each cell split into the fractions of runs
     that end C, CA and GCA) beside the paper's class; cells where the majority differs from
-    the paper are outlined in black and marked with a cross."""
+    the paper are outlined in black and marked with a cross, inconclusive ones (the interval of
+    the paper's class across one half) with a question mark."""
     plt = pyplot()
     colour = {"C": "#d9534f", "CA": "#f0ad4e", "GCA": "#5cb85c"}
     zs = sorted({r["z_offset"] for r in rows})
@@ -101,10 +102,10 @@ def plot_table1_grid(path: Path, rows: list[dict]) -> None:
                 if w > 0:
                     ax.add_patch(plt.Rectangle((left, y), w, 1, color=colour[cls], lw=0))
                 left += w
-            label = r["ours"] + ("" if r["agree"] else "  x")
-            ax.text(x + 0.5, y + 0.5, label, ha="center", va="center", fontsize=8,
-                    fontweight="normal" if r["agree"] else "bold")
-            if not r["agree"]:
+            mark = {True: "", False: "  x", None: "  ?"}[r["agree"]]
+            ax.text(x + 0.5, y + 0.5, r["ours"] + mark, ha="center", va="center", fontsize=8,
+                    fontweight="normal" if r["agree"] is not False else "bold")
+            if r["agree"] is False:
                 ax.add_patch(plt.Rectangle((x + 0.02, y + 0.04), 0.96, 0.92, fill=False,
                                            edgecolor="black", lw=1.6))
         ax.set(xlim=(0, len(schemes)), ylim=(0, len(zs)), xlabel="scheme",

@@ -377,10 +377,10 @@ def claims_summary(results: dict[str, list[Row]]) -> list[Row]:
         r = success(method, rho)
         if r is not None:
             f = float(r["success_fraction"])
-            above = majority(r["ci_low"], r["ci_high"])
+            decided = majority(r["ci_low"], r["ci_high"])
             out.append({"claim": cid, "source": claims[cid]["source"], "measured": f,
                         "interval": [r["ci_low"], r["ci_high"]], "seeds": r["seeds"],
-                        "holds": None if above is None else above == want,
+                        "holds": None if decided is None else decided == want,
                         "criterion": f"success fraction at rho = {rho:g} m "
                         f"{'above' if want else 'below'} 0.5 (its 95 % interval)"})
     t2 = results.get("table2", [])

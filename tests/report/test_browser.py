@@ -42,6 +42,74 @@ def test_no_horizontal_scrolling_at_1280(page):
     assert spinners == 0
 
 
+#: Elements that scroll (overflow auto or scroll) although their content overflows them: a
+#: scrollbar under non-overlay scrollbars (Windows, many Linux desktops, print).
+SCROLLING = """sel => Array.from(document.querySelectorAll(sel)).filter(e => {
+  const cs = getComputedStyle(e);
+  const scrolls = v => v === 'auto' || v === 'scroll';
+  return (scrolls(cs.overflowX) && e.scrollWidth > e.clientWidth + 1)
+      || (scrolls(cs.overflowY) && e.scrollHeight > e.clientHeight + 1)
+      || (cs.overflowX === 'hidden' && e.scrollWidth > e.clientWidth + 1);
+}).map(e => e.textContent.slice(0, 60))"""
+
+
+def test_no_math_element_scrolls_or_is_clipped(page):
+    """Every formula, in a table cell or on a line of its own (the errata's printed and derived
+    expressions among them), fits its box at 1280 px: no scrollbar, nothing clipped."""
+    pg, _, _ = page
+    pg.evaluate("document.querySelectorAll('details').forEach(d => d.open = true)")
+    assert pg.evaluate(SCROLLING, "math, .math, td, th") == []
+    items = pg.evaluate("document.querySelectorAll('section.item .math').length")
+    assert items > 20
+    assert pg.evaluate(SCROLLING, "section.item, section.item *") == []
+
+
+def test_numbered_tables_and_figures_have_anchors(page):
+    pg, _, _ = page
+    unanchored = pg.evaluate("""Array.from(document.querySelectorAll('table, figure'))
+      .filter(e => /^(Table|Figure) R[0-9A]/.test((e.querySelector('caption, figcaption')
+        || {textContent: ''}).textContent) && !e.id).length""")
+    assert unanchored == 0
+    assert pg.evaluate("document.querySelectorAll('[id^=eq-]').length") > 30
+
+
+def test_svg_ids_are_unique_across_the_page(page):
+    pg, _, _ = page
+    ids = pg.evaluate("Array.from(document.querySelectorAll('[id]')).map(e => e.id)")
+    assert len(ids) == len(set(ids))
+    # and every reference inside an SVG finds its own figure's element
+    broken = pg.evaluate("""Array.from(document.querySelectorAll('svg [href], svg [*|href]'))
+      .map(e => e.getAttribute('href') || e.getAttribute('xlink:href'))
+      .filter(h => h && h.startsWith('#') && !document.getElementById(h.slice(1)))""")
+    assert broken == []
+
+
+def test_contents_list_the_subsections_numbered_once(page):
+    pg, _, _ = page
+    entries = pg.evaluate("Array.from(document.querySelectorAll('nav.toc a'))"
+                          ".map(a => a.textContent)")
+    assert any(e.startswith("6.2 ") for e in entries)
+    assert pg.evaluate("document.querySelectorAll('nav.toc ol').length") == 0  # no 1. 1.
+    assert pg.evaluate("getComputedStyle(document.querySelector('nav.toc li')).listStyleType") \
+        == "none"
+
+
+def test_print_opens_the_folded_items_and_keeps_the_contents(page, tmp_path):
+    pg, _, _ = page
+    pg.evaluate("document.querySelectorAll('details').forEach(d => d.open = false)")
+    pg.emulate_media(media="print")
+    try:
+        hidden = pg.evaluate("""Array.from(document.querySelectorAll('details')).filter(d => {
+          const inner = d.querySelector('math, p, span');
+          return !inner || inner.getBoundingClientRect().height === 0; }).length""")
+        assert hidden == 0
+        assert pg.evaluate("getComputedStyle(document.querySelector('nav.toc')).display") \
+            != "none"
+        assert pg.evaluate(SCROLLING, "math, .math, td, pre") == []
+    finally:
+        pg.emulate_media(media="screen")
+
+
 def test_every_formula_has_a_box(page):
     pg, _, _ = page
     pg.evaluate("document.querySelectorAll('details').forEach(d => d.open = true)")

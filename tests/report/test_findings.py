@@ -8,19 +8,20 @@ import re
 import pytest
 
 from swarmstab.derivations.errata import derive_errata
-from swarmstab.report.findings import ERRATA_FINDING, interval_verdict
+from swarmstab.report.findings import ERRATA_FINDING, VERDICT
+from swarmstab.validation.census import majority
 
 
-@pytest.mark.parametrize(("fraction", "low", "high", "want", "verdict"), [
-    (0.5, 0.3, 0.7, True, "inconclusive"),  # GCA at rho = 150 m: 0.5 [0.3, 0.7]
-    (0.45, 0.26, 0.66, False, "inconclusive"),  # a Table 2 "No" on an interval across 0.5
-    (0.9, 0.7, 0.97, True, "holds"),
-    (0.9, 0.7, 0.97, False, "fails"),
-    (0.1, 0.03, 0.3, False, "holds"),
+@pytest.mark.parametrize(("low", "high", "verdict"), [
+    (0.3, 0.7, None),  # GCA at rho = 150 m: 0.5 [0.3, 0.7]
+    (0.26, 0.66, None),  # a Table 2 "No" on an interval across 0.5
+    (0.34, 0.74, None),  # a Table 2 "Yes" on an interval across 0.5
+    (0.7, 0.97, True),
+    (0.03, 0.3, False),
 ])
-def test_a_verdict_whose_interval_straddles_its_threshold_is_inconclusive(fraction, low, high,
-                                                                          want, verdict):
-    assert interval_verdict(fraction, low, high, want) == verdict
+def test_a_verdict_whose_interval_straddles_its_threshold_is_inconclusive(low, high, verdict):
+    assert majority(low, high) is verdict
+    assert VERDICT[verdict] == {True: "holds", False: "fails", None: "inconclusive"}[verdict]
 
 
 def test_the_findings_give_every_errata_item_its_verdict(built):

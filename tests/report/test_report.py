@@ -6,6 +6,7 @@ from __future__ import annotations
 import html.parser
 import re
 import shutil
+from pathlib import Path
 
 import pytest
 
@@ -26,11 +27,22 @@ def test_report_builds_with_every_part(built):
     assert "$$" in md
 
 
-def test_every_errata_label_appears(built):
+def test_every_errata_item_has_its_block_with_its_verdict(built):
     out, _ = built
     md = (out / "derivation.md").read_text()
+    page = (out / "derivation.html").read_text()
     for e in derive_errata():
-        assert f"| {e.equation} |" in md
+        label = f"({e.equation})" if e.equation[0].isdigit() else e.equation
+        assert f"#### {label}: {e.verdict}\n" in md, label
+        assert f"Verdict: **{e.verdict}**, by {e.basis}." in md, label
+    # English in the errata is prose beside the math, or \text{} inside it: no run of five
+    # letters is left in a formula once its commands and \text{} parts are taken out
+    errata = md[md.index("## 3. "):md.index("## 4. ")]
+    for formula in re.findall(r"\$\$?([^$]+)\$\$?", errata):
+        bare = re.sub(r"\\(text|mathrm|operatorname|rm)\s*\{[^}]*\}|\\[A-Za-z]+", " ",
+                      formula)
+        assert not re.search(r"[A-Za-z]{5,}", bare), formula[:80]
+    assert "<details>" not in page[page.index("id='eq-32'"):page.index("id='eq-33'")]
 
 
 class _Collector(html.parser.HTMLParser):
@@ -87,3 +99,22 @@ def test_damaged_results_cache_is_recomputed(tmp_path, monkeypatch, capsys):
     rows, _ = cache.load_or_compute("nuav", quick=True)
     assert "damaged" in capsys.readouterr().err
     assert rows  # read from the committed cache after the damaged one
+
+
+def test_the_report_computes_nothing_while_it_writes(tmp_path):
+    """From stored rows the build simulates nothing, derives nothing and computes no locus:
+    no call reaches the simulator's driver, SymPy's simplification or the eigenvalue locus
+    (all of them run in the experiments, whose rows the store holds)."""
+    import cProfile
+    import pstats
+
+    profiler = cProfile.Profile()
+    profiler.runcall(report_build.build, tmp_path, quick=True)
+    called = {(Path(file).as_posix(), name)
+              for file, _, name in pstats.Stats(profiler).stats}  # type: ignore[attr-defined]
+    forbidden = [(f, n) for f, n in called
+                 if (f.endswith("stability/simulate.py") and n == "simulate")
+                 or (f.endswith("stability/linear.py") and n == "eigen_locus")
+                 or (f.endswith("sympy/simplify/simplify.py") and n == "simplify")
+                 or (f.endswith("validation/runner.py") and n == "run_tasks")]
+    assert forbidden == []
