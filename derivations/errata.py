@@ -112,6 +112,11 @@ def _equal_rates() -> dict[str, sp.Expr]:
     return {name: expr.subs({k1: k, k2: k}) for name, expr in rates.items()}
 
 
+def _with_lhs(item: paper.PrintedItem, rhs: sp.Expr) -> str:
+    """The derived right side under the printed left side (``\\dot R = ...``), as math."""
+    return f"${item.latex.split(' = ', 1)[0]} = {to_latex(rhs)}$"
+
+
 def _relative_item(label: str) -> ErratumResult:
     item = paper.RELATIVE[label]
     derived = _equal_rates()[paper.RELATIVE_RATE_OF[label]]
@@ -121,7 +126,7 @@ def _relative_item(label: str) -> ErratumResult:
             equation=label,
             verdict="agrees",
             printed=f"${item.latex}$",
-            derived=f"${to_latex(derived)}$",
+            derived=_with_lhs(item, derived),
             consequence="none",
             evidence="printed minus derived expands to exactly 0 (term by term in the relative "
             "variables psi_i = psi + delta_psi_i)",
@@ -148,7 +153,7 @@ def _item_34() -> ErratumResult:
         equation="34",
         verdict="typo",
         printed=f"${item.latex}$",
-        derived=f"${to_latex(derived)}$",
+        derived=_with_lhs(item, derived),
         consequence="read literally the first fraction is a product of two velocity terms "
         "(units m/s^2 over m, not a rate) and the linearisation would lose the entry "
         "d(theta')/d(theta_2) = V_2/R of (39); with '+' the paper's own (39) row 4 follows",

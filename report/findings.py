@@ -14,8 +14,8 @@ from swarmstab.derivations.errata import ErratumResult
 from swarmstab.derivations.plaintext import latex_to_text
 from swarmstab.report.render import Block, Heading, Para, Table, anchor_of
 
-PAPER = ("*Collision avoidance between UAV clusters using swarm intelligence techniques* (the "
-         "project's seed text, which names no journal or year)")
+PAPER = ("\"Collision avoidance between UAV clusters using swarm intelligence techniques\" "
+         "(the project's seed text, which names no journal or year)")
 #: An errata verdict as a finding.
 ERRATA_FINDING = {"agrees": "holds", "typo": "fails (typo)", "error": "fails",
                   "ambiguous": "ambiguous (reading chosen)"}

@@ -233,7 +233,8 @@ mtable.bmatrix{background-image:linear-gradient(currentColor,currentColor),
  background-position:left top,right top,left top,left bottom,right top,right bottom}
 mtable.pmatrix{border-left:1.5px solid;border-right:1.5px solid;border-radius:.7em/50%}
 .item{border-left:3px solid var(--rule);padding:.1em 0 .1em .9em;margin:1em 0}
-.item.good{border-color:#6cb56a}.item.bad{border-color:#d9675d}
+.item.good{border-color:#6cb56a}.item.bad{border-color:#d9675d}.item p{margin:.3em 0}
+.item h4{margin:.2em 0 .4em}
 @media print{body{max-width:none;padding:0;font-size:10pt}
  .math,td,table,pre{overflow:visible!important}
  tr,figure,.math,.item h4{break-inside:avoid;page-break-inside:avoid}
@@ -263,13 +264,21 @@ _SVG_ID = re.compile(r"""\bid=(["'])([^"']+)\1""")
 
 def _unique_svg_ids(svg: str, prefix: str) -> str:
     """Prefix every id of an inlined SVG and every reference to it (``url(#id)``,
-    ``href="#id"``), so that ids stay unique across the page (matplotlib repeats them)."""
+    ``href="#id"``), so that ids stay unique across the page (matplotlib repeats them across
+    figures, and within one for identical images: those get a suffix, their references keep
+    the first)."""
     ids = {m.group(2) for m in _SVG_ID.finditer(svg)}
     if not ids:
         return svg
     names = "|".join(re.escape(i) for i in sorted(ids, key=len, reverse=True))
-    svg = re.sub(rf"""\bid=(["'])({names})\1""", lambda m: f"id={m.group(1)}{prefix}{m.group(2)}"
-                 f"{m.group(1)}", svg)
+    seen: dict[str, int] = {}
+
+    def rename(m: re.Match) -> str:  # a repeated id (identical images) gets a suffix
+        seen[m.group(2)] = seen.get(m.group(2), 0) + 1
+        again = f"-{seen[m.group(2)]}" if seen[m.group(2)] > 1 else ""
+        return f"id={m.group(1)}{prefix}{m.group(2)}{again}{m.group(1)}"
+
+    svg = re.sub(rf"""\bid=(["'])({names})\1""", rename, svg)
     svg = re.sub(rf"url\(#({names})\)", lambda m: f"url(#{prefix}{m.group(1)})", svg)
     return re.sub(rf"""(href=["'])#({names})(["'])""",
                   lambda m: f"{m.group(1)}#{prefix}{m.group(2)}{m.group(3)}", svg)
@@ -299,7 +308,8 @@ def _block_html(b: Block, root: Path, document: list[Block], figures: list[int])
     if isinstance(b, Para):
         return f"<p>{_inline_html(b.text)}</p>"
     if isinstance(b, Math):
-        cls = "math long" if len(b.latex) > LONG_MATH else "math"
+        long = len(b.latex) > LONG_MATH and "matrix" not in b.latex  # a matrix is narrow
+        cls = "math long" if long else "math"
         ident = f" id='{b.anchor}'" if b.anchor else ""
         return f"<div class='{cls}'{ident}>{_mathml(b.latex, display=True)}</div>"
     if isinstance(b, Table):

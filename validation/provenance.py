@@ -7,7 +7,9 @@ through others, at the top or inside a function (:func:`module_sources`), and th
 :func:`task_hash` hashes one task's experiment, function and keyword arguments together with
 the version of the function's module. The journal of the runner and the results store both
 key on them, so a row computed under other parameters or other code is never taken for a
-current one, and a change recomputes only the experiments whose code it touches.
+current one, and a change recomputes only the experiments whose code it touches. A module
+counts by its code (:func:`code_text`): its docstrings, comments and blank lines are left out,
+so documenting a module recomputes nothing.
 """
 
 from __future__ import annotations
@@ -15,8 +17,10 @@ from __future__ import annotations
 import ast
 import functools
 import hashlib
+import io
 import json
 import re
+import tokenize
 from pathlib import Path
 from typing import Any
 
@@ -81,6 +85,49 @@ def module_sources(module: str) -> tuple[Path, ...]:
     return tuple(sorted(seen))
 
 
+def _docstring_lines(tree: ast.AST) -> dict[int, str | None]:
+    """The lines of every statement that is a bare string (a docstring, or an attribute's
+    documentation string), in any body of the module: ``None`` (left out), or ``"pass"`` for
+    the first line of a string that is its body's only statement (so the rest still parses)."""
+    lines: dict[int, str | None] = {}
+    for node in ast.walk(tree):
+        for name in ("body", "orelse", "finalbody"):
+            body = getattr(node, name, None)
+            if not isinstance(body, list):
+                continue
+            for stmt in body:
+                if isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant) and \
+                        isinstance(stmt.value.value, str):
+                    for line in range(stmt.lineno, (stmt.end_lineno or stmt.lineno) + 1):
+                        lines[line] = None
+                    if len(body) == 1:
+                        lines[stmt.lineno] = " " * stmt.col_offset + "pass"
+    return lines
+
+
+def code_text(source: str) -> str:
+    """A module's source without what cannot change a number: docstrings (statements that are
+    a bare string), comments, trailing spaces and blank lines. The same on every Python
+    version: it keeps the source's own text, only dropping lines and the ends of lines, and
+    what is left is a module that still compiles."""
+    docstrings = _docstring_lines(ast.parse(source))
+    comment_at: dict[int, int] = {}
+    for token in tokenize.generate_tokens(io.StringIO(source).readline):
+        if token.type == tokenize.COMMENT:
+            comment_at[token.start[0]] = token.start[1]
+    kept = []
+    for number, line in enumerate(source.splitlines(), start=1):
+        if number in docstrings:
+            replacement = docstrings[number]
+            if replacement is None:
+                continue
+            line = replacement
+        line = line[:comment_at[number]] if number in comment_at else line
+        if line.strip():
+            kept.append(line.rstrip())
+    return "\n".join(kept) + "\n"
+
+
 def _data_files() -> list[Path]:
     return sorted(p for package in PACKAGES for p in (ROOT / package).rglob("*.csv")
                   if "__pycache__" not in p.parts)
@@ -100,7 +147,10 @@ def code_version(module: str | None = None) -> str:
     else:
         sources = list(module_sources(module))
     h = hashlib.sha256()
-    for path in [*(p for p in sources if _numeric(p)), *_data_files()]:
+    for path in (p for p in sources if _numeric(p)):
+        h.update(str(path.relative_to(ROOT)).encode())
+        h.update(code_text(path.read_text(encoding="utf-8")).encode())
+    for path in _data_files():
         h.update(str(path.relative_to(ROOT)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
@@ -129,5 +179,5 @@ def task_hash(experiment: str, fn_name: str, kwargs: dict[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-__all__ = ["NOT_NUMERIC", "PACKAGES", "ROOT", "canonical", "code_version", "module_sources",
-           "task_hash"]
+__all__ = ["NOT_NUMERIC", "PACKAGES", "ROOT", "canonical", "code_text", "code_version",
+           "module_sources", "task_hash"]

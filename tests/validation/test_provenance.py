@@ -56,7 +56,7 @@ def _edit(tree: Path, name: str) -> dict[str, str]:
               ("swarmstab.validation.sim", "swarmstab.derivations.errata",
                "swarmstab.validation.alone", None)}
     with (tree / name).open("a") as fh:
-        fh.write("# changed\n")
+        fh.write("CHANGED = 1\n")
     provenance.code_version.cache_clear()
     return {str(m): before[m] != provenance.code_version(m) for m in before}
 
@@ -85,3 +85,26 @@ def test_the_real_experiments_import_what_they_simulate_with():
     sources = {p.name for p in provenance.module_sources("swarmstab.validation.reproduce")}
     assert {"kernel.py", "backend_numba.py", "backend_numpy.py", "rules.py"} <= sources
     assert "errata.py" not in sources
+
+
+def test_a_module_counts_by_its_code_not_its_documentation():
+    """Docstrings, comments and blank lines move no version; a changed statement does."""
+    from swarmstab.validation.provenance import code_text
+
+    base = 'def f(x):\n    return x + 1\n\n\nY = 2  # two\n'
+    documented = ('"""A module."""\n\n\ndef f(x):\n    """Add one.\n\n    More text.\n    """\n'
+                  '    # the increment\n    return x + 1\n\n\n#: the value\nY = 2\n'
+                  '"""Y\'s doc."""\n')
+    assert code_text(documented) == code_text(base)
+    assert code_text(base.replace("x + 1", "x + 2")) != code_text(base)
+    # a '#' inside a string is code, not a comment
+    assert code_text('s = "#a"\n') != code_text('s = "#b"\n')
+
+
+def test_every_numeric_module_reads_as_code():
+    from swarmstab.validation.provenance import PACKAGES, ROOT, code_text
+
+    for package in PACKAGES:
+        for path in (ROOT / package).rglob("*.py"):
+            text = code_text(path.read_text(encoding="utf-8"))
+            compile(text, str(path), "exec")  # what is left is still a valid module
