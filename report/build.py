@@ -260,29 +260,29 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
 
 
 def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
-    from swarmstab.stability.plotting import plot_loci, plot_root_locus
+    from swarmstab.stability.plotting import loci_plot, root_locus_plot, save_figure
     from swarmstab.validation.loci import loci as loci_of
-    from swarmstab.validation.plots import plot_census, plot_convergence
+    from swarmstab.validation.plots import census_plot, convergence_plot
 
     fig_dir.mkdir(parents=True, exist_ok=True)
     made = []
     p = fig_dir / "eigen_convergence.svg"
-    write_atomic(p, lambda t: plot_convergence(t, res["eigen"]))
+    write_atomic(p, lambda t: save_figure(convergence_plot(res["eigen"]), t))
     made.append((p, "Figure R6.1. Eigenvalue error against the perturbation epsilon and the "
                  "step dt."))
     loci = loci_of(res["loci"])
     p = fig_dir / "eigen_loci.svg"
-    write_atomic(p, lambda t: plot_loci(t, loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad,"
-                                        " w_c = 1"))
+    write_atomic(p, lambda t: save_figure(loci_plot(
+        loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad, w_c = 1"), t))
     made.append((p, "Figure R6.2. Real parts of the two-UAV eigenvalues along k, the speed V2 "
                  "of UAV 2 and the load-factor limit eta_max (V = 20 m/s, k = 1)."))
     p = fig_dir / "root_locus.svg"
-    write_atomic(p, lambda t: plot_root_locus(t, loci))
+    write_atomic(p, lambda t: save_figure(root_locus_plot(loci), t))
     made.append((p, "Figure R6.3. The root locus: the same eigenvalues in the complex plane, "
                  "coloured by the swept parameter; the arrows run from its first to its last "
                  "value."))
     p = fig_dir / "census.svg"
-    write_atomic(p, lambda t: plot_census(t, res["census"]))
+    write_atomic(p, lambda t: save_figure(census_plot(res["census"]), t))
     made.append((p, "Figure R6.4. Outcome census with 95 % intervals."))
     return made
 
@@ -341,8 +341,8 @@ def fig14_appendix(f14: list[dict]) -> Table:
 
 
 def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
-    from swarmstab.stability.plotting import plot_distributions, plot_lines
-    from swarmstab.validation.plots import plot_table1_grid
+    from swarmstab.stability.plotting import distributions_plot, lines_plot, save_figure
+    from swarmstab.validation.plots import table1_grid_plot
     from swarmstab.validation.reproduce import claims_summary
 
     t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
@@ -350,7 +350,7 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
     a1 = [r["agree"] for r in t1]
     a2, a2w = [r["agree"] for r in t2], [r["agree_within"] for r in t2]
     grid = fig_dir / "table1_grid.svg"
-    write_atomic(grid, lambda t: plot_table1_grid(t, t1))
+    write_atomic(grid, lambda t: save_figure(table1_grid_plot(t1), t))
     series = {}
     for method in ("GCA", "ICA"):
         sel = sorted((r for r in sr if r["method"] == method), key=lambda r: r["rho"])
@@ -358,15 +358,14 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
                           ("mean_pitch_deviation_deg", "pitch")):
             series[f"{method} {what}"] = (np.array([r["rho"] for r in sel]),
                                           np.array([r[key] for r in sel]))
-    write_atomic(fig_dir / "sensor_range_deviation.svg", functools.partial(
-        plot_lines, series=series, xlabel="sensor range rho (m)",
-        ylabel="mean largest deviation (deg)", title="deviation from the original course"))
+    write_atomic(fig_dir / "sensor_range_deviation.svg", lambda t: save_figure(lines_plot(
+        series, xlabel="sensor range rho (m)", ylabel="mean largest deviation (deg)",
+        title="deviation from the original course"), t))
     f14_sorted = sorted(f14, key=lambda r: (r["w_d"], r["w_h"], r["w_c"]))
-    write_atomic(fig_dir / "fig14_flock_sizes.svg", functools.partial(
-        plot_distributions, groups={f"w_c {r['w_c']:g}, w_d {r['w_d']:g}, w_h {r['w_h']:g}":
-                                    np.array(r["flock_sizes"]) for r in f14_sorted},
-        xlabel="weights", ylabel="flock size (m)",
-        title="Figure 14: flock size of every run (red: median and quartiles)"))
+    write_atomic(fig_dir / "fig14_flock_sizes.svg", lambda t: save_figure(distributions_plot(
+        {f"w_c {r['w_c']:g}, w_d {r['w_d']:g}, w_h {r['w_h']:g}": np.array(r["flock_sizes"])
+         for r in f14_sorted}, xlabel="weights", ylabel="flock size (m)",
+        title="Figure 14: flock size of every run (red: median and quartiles)"), t))
     spread = [r for r in f14 if np.percentile(r["flock_sizes"], 75)
               > 2 * np.percentile(r["flock_sizes"], 25)]
     return [
@@ -465,7 +464,7 @@ def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
     """The paper's trajectory figures, ours, drawn from the stored tracks: each with our
     panels, the paper's caption mapped onto them, and a verdict that counts collisions within
     groups (the paper: "a non-zero D_min ensures no collision within the group")."""
-    from swarmstab.stability.plotting import Track, plot_track, track_panels
+    from swarmstab.stability.plotting import Track, save_figure, track_panels, track_plot
     from swarmstab.validation import paper_data
     from swarmstab.validation.reproduce import trajectory_cases
 
@@ -492,7 +491,7 @@ def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
         track = Track.from_row(r["track"], sc.name, tuple(g.name for g in sc.groups),
                                sc.collision_radius, int(r["seed"]))
         path = fig_dir / f"encounter_{name}.svg"
-        write_atomic(path, functools.partial(plot_track, track))
+        write_atomic(path, functools.partial(save_figure, track_plot(track)))
         titles = track_panels(track.positions.shape[2], len(track.names))
         verdict = "agrees" if r["agree"] else "differs"
         measures = (f"{r['collisions_within']} collisions within groups (D_min within "
@@ -531,17 +530,17 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
 def _orbit_figures(found: list[dict], fig_dir: Path) -> list[Block]:
     """Figures R10.1-: each orbit's paths over one period of its pair distances, and the pair
     distances (from the path stored in its row)."""
-    from swarmstab.stability.plotting import plot_orbit
+    from swarmstab.stability.plotting import orbit_plot, save_figure
 
     out: list[Block] = []
     for r in found:
         o = r["orbit"]
         path = fig_dir / f"orbit_n{r['n']}_{r['dims']}d.svg"
         x, y = np.array(o["path"]["x"]), np.array(o["path"]["y"])
-        write_atomic(path, functools.partial(
-            plot_orbit, t=np.array(o["path"]["t"]), x=x, y=y,
+        write_atomic(path, functools.partial(save_figure, orbit_plot(
+            np.array(o["path"]["t"]), x, y,
             title=f"n = {r['n']}, {r['dims']}D start (seed {r['seed']}): period "
-                  f"{_g(o['period'])} s, shape period {_g(o['distance_period'])} s"))
+                  f"{_g(o['period'])} s, shape period {_g(o['distance_period'])} s")))
         out.append(Figure(f"figures/{path.name}", f"Figure R10.{len(out) + 1}. The periodic "
                           f"orbit of n = {r['n']} UAVs ({r['dims']}D start, seed {r['seed']}) "
                           f"over one period of its pair distances "
@@ -620,7 +619,7 @@ def _orbit_blocks(orbits: list[dict], found: list[dict], fig_dir: Path) -> list[
 
 def _basin_blocks(blocks: list[dict], fig_dir: Path, first: int) -> list[Block]:
     """The basin figures (numbered from ``first``) and Table R10.3 (area fractions)."""
-    from swarmstab.stability.plotting import plot_basin
+    from swarmstab.stability.plotting import basin_plot, save_figure
     from swarmstab.validation import basins
 
     out: list[Block] = []
@@ -633,10 +632,10 @@ def _basin_blocks(blocks: list[dict], fig_dir: Path, first: int) -> list[Block]:
         labels = ("heading of UAV 0 (rad)", "heading of UAV 1 (rad)") if s == "headings" \
             else ("x of UAV 2 (m)", "y of UAV 2 (m)")
         path = fig_dir / f"basin_{s}.svg"
-        write_atomic(path, functools.partial(
-            plot_basin, image=img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
+        write_atomic(path, functools.partial(save_figure, basin_plot(
+            img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
             outcomes=basins.OUTCOMES, xlabel=labels[0], ylabel=labels[1],
-            title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts"))
+            title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts")))
         out.append(Figure(f"figures/{path.name}", f"Figure R10.{first + len(out)}. Basin of each "
                           f"outcome on the '{s}' slice (`swarmstab.validation.basins`)."))
     out.append(Table(("slice", "outcome", "area fraction [95% CI]", "starts"),
@@ -722,7 +721,8 @@ _AUDIT_HEADS = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_mi
 
 def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
     """The audit's factors, its design and the effects (Tables R9.1-R9.3, Figure R9.1)."""
-    from swarmstab.validation.plots import plot_factor_effects
+    from swarmstab.stability.plotting import save_figure
+    from swarmstab.validation.plots import factor_effects_plot
 
     d = doc["design"]
     n_table1 = sum(1 for v in doc["verdicts"] if v["item"].startswith("table1"))
@@ -731,7 +731,7 @@ def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
         else "main effects may be aliased with two-factor interactions"
     units = {s["score"]: s["unit"] for s in doc["scores"]}
     path = fig_dir / "readings_effects.svg"
-    write_atomic(path, functools.partial(plot_factor_effects, factors=doc["factors"]))
+    write_atomic(path, functools.partial(save_figure, factor_effects_plot(doc["factors"])))
     keys, heads = _AUDIT_KEYS, _AUDIT_HEADS
 
     out: list[Block] = [

@@ -21,15 +21,11 @@ def _g(x: float | None, digits: int = 4) -> str:
 
 
 def _draw(path: Path, row: dict) -> None:
-    from swarmstab.stability.plotting import unsafe_set_plot
+    from swarmstab.stability.plotting import save_figure, unsafe_set_plot
 
     title = (f"{row['mode']} unsafe set (red): V = {row['V']:g} m/s, eta_max = "
              f"{row['eta_max']:g} m/s^2, R_c = {row['radius']:g} m")
-    fig = unsafe_set_plot(row["slices"], title, row["radius"])
-    import matplotlib
-
-    matplotlib.rcParams["svg.hashsalt"] = "swarmstab"
-    fig.savefig(path, format="svg", metadata={"Date": None})
+    save_figure(unsafe_set_plot(row["slices"], title, row["radius"]), path)
 
 
 def _sum(rows: list[dict], key: str) -> int:

@@ -1,40 +1,74 @@
 """Figures of the model and the simulator: trajectories and D_min / C_max curves in the layout
 of the paper's Figures 5-13, poles and loci, basin images, labelled curves, unsafe sets.
 
-Every figure takes arrays and results of this layer, never experiment rows (those are drawn
-by :mod:`swarmstab.validation.plots`). :func:`pyplot` and :func:`save_figure` are the one place
-where matplotlib's backend and the files' deterministic bytes are set."""
+Every figure follows python-control's pattern: ``*_plot(data, ax=None, **kw)`` (or ``fig=None``
+for a figure of several panels) draws into the axes or figure given, or into a new
+:class:`matplotlib.figure.Figure`, and returns the Figure. No backend is chosen and nothing is
+saved here, so every figure shows inline in Jupyter and composes into the caller's own; the
+caller saves, and :func:`save_figure` writes deterministic bytes (a fixed SVG hash salt, no
+timestamps). Every figure takes arrays and results of this layer, never experiment rows (those
+are drawn by :mod:`swarmstab.validation.plots`).
+
+Examples
+--------
+>>> import numpy as np
+>>> fig = lines_plot({"a": (np.arange(3.0), np.ones(3))}, "x", "y", "title")
+>>> fig.axes[0].get_title()
+'title'
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from swarmstab.stability.simulate import SimulationResult
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
-def pyplot():
-    """pyplot on the Agg backend with a fixed SVG hash salt (deterministic files)."""
+
+def new_figure(figsize: tuple[float, float], fig: Figure | None = None) -> Figure:
+    """``fig``, or a new :class:`matplotlib.figure.Figure` of ``figsize`` inches (not
+    registered with pyplot: no backend is chosen)."""
+    from matplotlib.figure import Figure
+
+    return fig if fig is not None else Figure(figsize=figsize)
+
+
+def figure_axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
+    """The figure and axes to draw into: ``ax`` and its figure, or one new axes on a new
+    figure of ``figsize``."""
+    if ax is not None:
+        return ax.get_figure(), ax  # type: ignore[return-value]
+    fig = new_figure(figsize)
+    return fig, fig.subplots()
+
+
+def colours() -> list[str]:
+    """matplotlib's colour cycle."""
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    plt.rcParams["svg.hashsalt"] = "swarmstab"
-    return plt
+    return matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
 
 
-def save_figure(fig, path: Path) -> None:
-    """Save by the suffix of ``path``, without timestamps (same bytes on every build)."""
+def save_figure(fig: Figure, path: Path | str, **kw: Any) -> None:
+    """Save ``fig`` by the suffix of ``path`` (PNG, SVG, PDF, ...) without timestamps and with a
+    fixed SVG hash salt, so that the same figure gives the same bytes on every build."""
+    import matplotlib
+
     fmt = Path(path).suffix.lstrip(".").lower() or "png"
     # the formats whose writers take metadata: without their dates (JPEG, TIFF and WebP take
     # none, and refuse the argument)
     stamp = {"svg": {"Date": None}, "pdf": {"CreationDate": None}, "png": {},
              "eps": {}, "ps": {}}.get(fmt)
-    fig.savefig(path, format=fmt, dpi=110, **({} if stamp is None else {"metadata": stamp}))
-    pyplot().close(fig)
+    with matplotlib.rc_context({"svg.hashsalt": "swarmstab"}):
+        fig.savefig(path, format=fmt, dpi=110, **({} if stamp is None else {"metadata": stamp}),
+                    **kw)
 
 
 #: Axis labels with units of the swept parameters of :func:`plot_loci`.
@@ -117,35 +151,34 @@ def track_panels(dims: int, groups: int) -> list[str]:
             + (["D_min between groups"] if groups > 1 else []) + ["D_min within groups"])
 
 
-def plot_track(track: Track, path: Path) -> None:
+def track_plot(track: Track, fig: Figure | None = None) -> Figure:
     """A trajectory figure in the layout of the paper's Figures 5-13, one panel each
     (:func:`track_panels`): the paths (x-y, and x-z in 3D) with start and end markers, each
     group's C_max, the closest approach between groups (when there are two), and the
     within-group D_min (logarithmic: it is metres where the others are hundreds of metres),
     each with the collision radius."""
-    plt = pyplot()
     dims = track.positions.shape[2]
     titles = track_panels(dims, len(track.names))
     cols = 2 if len(titles) == 4 else min(3, len(titles))  # legible at a page's width
     rows = -(-len(titles) // cols)
-    fig, grid = plt.subplots(rows, cols, figsize=(4.6 * cols, 4.1 * rows), squeeze=False)
-    axes = list(grid.ravel())
+    fig = new_figure((4.6 * cols, 4.1 * rows), fig)
+    axes = list(fig.subplots(rows, cols, squeeze=False).ravel())
     for spare in axes[len(titles):]:
         spare.remove()
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    palette = colours()
     letters = "abcdefgh"
-    _trajectory_panel(axes[0], track, False, colours)
+    _trajectory_panel(axes[0], track, False, palette)
     axes[0].set(xlabel="x (m)", ylabel="y (m)")
     axes[0].set_aspect("equal", adjustable="datalim")
     k = 1
     if dims == 3:
-        _trajectory_panel(axes[1], track, True, colours)
+        _trajectory_panel(axes[1], track, True, palette)
         axes[1].set(xlabel="x (m)", ylabel="z (m)")
         k = 2
     t = track.times
     ax = axes[k]
     for g_index, name in enumerate(track.names):
-        ax.plot(t, track.c_max[:, g_index], color=colours[g_index % len(colours)],
+        ax.plot(t, track.c_max[:, g_index], color=palette[g_index % len(palette)],
                 label=f"C_max {name}")
     ax.set(xlabel="t (s)", ylabel="C_max (m)")
     k += 1
@@ -159,7 +192,7 @@ def plot_track(track: Track, path: Path) -> None:
     for g_index, name in enumerate(track.names):
         d = track.d_min_within[:, g_index]
         if np.all(np.isfinite(d)):
-            ax.plot(t, np.maximum(d, 1e-3), color=colours[g_index % len(colours)],
+            ax.plot(t, np.maximum(d, 1e-3), color=palette[g_index % len(palette)],
                     label=f"D_min within {name}")
     ax.axhline(track.collision_radius, color="r", lw=0.8, ls=":", label="collision radius")
     ax.set(xlabel="t (s)", ylabel="distance (m)", yscale="log")
@@ -170,18 +203,20 @@ def plot_track(track: Track, path: Path) -> None:
     # fixed margins (tight_layout would draw the figure once more only to measure it)
     fig.subplots_adjust(left=0.07, right=0.985, bottom=0.07, top=0.91, wspace=0.3,
                         hspace=0.32)
-    save_figure(fig, path)
+    return fig
 
 
-def plot_simulation(result: SimulationResult, path: Path, run: int = 0) -> None:
-    """:func:`plot_track` of run ``run`` of a simulation."""
-    plot_track(Track.of(result, run), path)
+def simulation_plot(result: SimulationResult, run: int = 0, fig: Figure | None = None
+                    ) -> Figure:
+    """:func:`track_plot` of run ``run`` of a simulation."""
+    return track_plot(Track.of(result, run), fig)
 
 
-def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "poles") -> None:
+def pole_map_plot(spectra: dict[str, np.ndarray], title: str = "poles",
+                  ax: Axes | None = None) -> Figure:
     """Eigenvalues in the complex plane, one marker set per label."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    own = ax is None  # lay out only a figure of our own
+    fig, ax = figure_axes(ax, (5.5, 4.5))
     for label, ev in spectra.items():
         ev = np.asarray(ev, complex)
         ax.plot(ev.real, ev.imag, "x", ms=7, label=label)
@@ -189,19 +224,20 @@ def plot_pole_map(path: Path, spectra: dict[str, np.ndarray], title: str = "pole
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xlabel="Re (1/s)", ylabel="Im (1/s)", title=title)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path)
+    if own:
+        fig.tight_layout()
+    return fig
 
 
-def plot_loci(path: Path, loci: dict[str, list], fixed: str = "") -> None:
+def loci_plot(loci: dict[str, list], fixed: str = "", fig: Figure | None = None) -> Figure:
     """Eigenvalue loci (real parts against the parameter) for each swept parameter.
 
     Real eigenvalues and complex pairs are drawn with their own markers (the legend names
     them); values where the equilibrium does not exist are marked by a dotted red line.
     ``fixed`` names the parameters held fixed (shown as the figure title).
     """
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(loci), figsize=(4.8 * len(loci), 4.2), squeeze=False)
+    fig = new_figure((4.8 * len(loci), 4.2), fig)
+    axes = fig.subplots(1, len(loci), squeeze=False)
     for ax, (name, rows) in zip(axes[0], loci.items(), strict=True):
         seen: set[str] = set()
         for r in rows:
@@ -225,48 +261,50 @@ def plot_loci(path: Path, loci: dict[str, list], fixed: str = "") -> None:
     if fixed:
         fig.suptitle(fixed, fontsize=9)
     fig.tight_layout()
-    save_figure(fig, path)
+    return fig
 
 
-def plot_overlay(path: Path, t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray,
-                 names: list[str]) -> None:
+def overlay_plot(t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray, names: list[str],
+                 fig: Figure | None = None) -> Figure:
     """Deviation from equilibrium: nonlinear simulation against the linear model."""
-    plt = pyplot()
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    fig = new_figure((12, 6), fig)
+    axes = fig.subplots(2, 3, sharex=True)
     for i, ax in enumerate(axes.ravel()):
         ax.plot(t, nonlinear[:, i], label="nonlinear simulation")
         ax.plot(t, linear[:, i], "--", label="linearisation")
         ax.set(title=names[i], xlabel="t (s)")
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
-    save_figure(fig, path)
+    return fig
 
 
-def plot_basin(path: Path, image: np.ndarray, extent: tuple[float, float, float, float],
-               outcomes: tuple[str, ...], xlabel: str, ylabel: str, title: str) -> None:
+def basin_plot(image: np.ndarray, extent: tuple[float, float, float, float],
+               outcomes: tuple[str, ...], xlabel: str, ylabel: str, title: str,
+               ax: Axes | None = None) -> Figure:
     """A basin image: each grid point coloured by the index of its outcome in ``outcomes``."""
-    plt = pyplot()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
     palette = ["#1f77b4", "#9ecae1", "#d62728", "#ff7f0e", "#2ca02c", "#bbbbbb"]
     cmap = ListedColormap(palette[:len(outcomes)])
-    fig, ax = plt.subplots(figsize=(6.4, 5.0))
+    own = ax is None  # lay out only a figure of our own
+    fig, ax = figure_axes(ax, (6.4, 5.0))
     ax.imshow(image, origin="lower", extent=extent, cmap=cmap, vmin=-0.5,
               vmax=len(outcomes) - 0.5, interpolation="nearest", aspect="auto")
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.legend(handles=[Patch(color=palette[i], label=o) for i, o in enumerate(outcomes)],
               fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.tight_layout()
-    save_figure(fig, path)
+    if own:
+        fig.tight_layout()
+    return fig
 
 
-def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str,
-               ylabel: str, title: str, bands: dict[str, tuple[np.ndarray, np.ndarray]]
-               | None = None) -> None:
+def lines_plot(series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str, ylabel: str,
+               title: str, bands: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+               ax: Axes | None = None) -> Figure:
     """Labelled curves ``label -> (x, y)``, optionally with shaded bands ``(low, high)``."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    own = ax is None  # lay out only a figure of our own
+    fig, ax = figure_axes(ax, (6, 4.5))
     for label, (x, y) in series.items():
         line, = ax.plot(x, y, "o-", label=label)
         if bands and label in bands:
@@ -274,16 +312,17 @@ def plot_lines(path: Path, series: dict[str, tuple[np.ndarray, np.ndarray]], xla
             ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2)
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path)
+    if own:
+        fig.tight_layout()
+    return fig
 
 
-def plot_root_locus(path: Path, loci: dict[str, list]) -> None:
-    """The root locus: the eigenvalues of :func:`plot_loci`'s sweeps in the complex plane,
+def root_locus_plot(loci: dict[str, list], fig: Figure | None = None) -> Figure:
+    """The root locus: the eigenvalues of :func:`loci_plot`'s sweeps in the complex plane,
     one panel per swept parameter, coloured by its value, with an arrow from the first to the
     last value along each branch (branches matched by sorting the spectrum)."""
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(loci), figsize=(4.8 * len(loci), 4.4), squeeze=False)
+    fig = new_figure((4.8 * len(loci), 4.4), fig)
+    axes = fig.subplots(1, len(loci), squeeze=False)
     for ax, (name, rows) in zip(axes[0], loci.items(), strict=True):
         rows = [r for r in rows if r.exists]
         if not rows:
@@ -307,14 +346,15 @@ def plot_root_locus(path: Path, loci: dict[str, list]) -> None:
         ax.set(xlabel="Re(lambda) (1/s)", ylabel="Im(lambda) (1/s)", title=f"root locus over "
                f"{name}")
     fig.tight_layout()
-    save_figure(fig, path)
+    return fig
 
 
-def plot_orbit(path: Path, t: np.ndarray, x: np.ndarray, y: np.ndarray, title: str) -> None:
+def orbit_plot(t: np.ndarray, x: np.ndarray, y: np.ndarray, title: str,
+               fig: Figure | None = None) -> Figure:
     """A periodic orbit of n UAVs: their paths in the plane over one period of the pair
     distances (start: circles), and every pair distance against time."""
-    plt = pyplot()
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4.4))
+    fig = new_figure((10, 4.4), fig)
+    a, b = fig.subplots(1, 2)
     n = x.shape[1]
     for i in range(n):
         a.plot(x[:, i], y[:, i], lw=0.9, label=f"UAV {i + 1}")
@@ -330,16 +370,16 @@ def plot_orbit(path: Path, t: np.ndarray, x: np.ndarray, y: np.ndarray, title: s
     b.legend(fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    save_figure(fig, path)
+    return fig
 
 
-def plot_distributions(path: Path, groups: dict[str, np.ndarray], xlabel: str, ylabel: str,
-                       title: str) -> None:
+def distributions_plot(groups: dict[str, np.ndarray], xlabel: str, ylabel: str, title: str,
+                       ax: Axes | None = None) -> Figure:
     """Every value of each group as a point (a strip, jittered deterministically), with its
     median and quartiles: a bimodal outcome shows as two clusters, not as a mean and a
     standard deviation."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.42 * len(groups)), 4.4))
+    own = ax is None  # lay out only a figure of our own
+    fig, ax = figure_axes(ax, (max(6.0, 0.42 * len(groups)), 4.4))
     for k, values in enumerate(groups.values()):
         v = np.asarray(values, float)
         jitter = (np.arange(len(v)) % 7 - 3) * 0.05
@@ -349,8 +389,9 @@ def plot_distributions(path: Path, groups: dict[str, np.ndarray], xlabel: str, y
         ax.plot([k, k], [q1, q3], color="C3", lw=0.8)
     ax.set_xticks(range(len(groups)), list(groups), rotation=60, fontsize=7, ha="right")
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
-    fig.tight_layout()
-    save_figure(fig, path)
+    if own:
+        fig.tight_layout()
+    return fig
 
 
 def unsafe_set_plot(slices: list[dict], title: str, radius: float, fig=None):
@@ -382,3 +423,9 @@ def unsafe_set_plot(slices: list[dict], title: str, radius: float, fig=None):
     axes[0].set_ylabel("y to UAV 1's left (m)", fontsize=8)
     fig.suptitle(title, fontsize=10)
     return fig
+
+
+__all__ = ["PARAMETER_LABELS", "Track", "basin_plot", "colours", "distributions_plot",
+           "figure_axes", "lines_plot", "loci_plot", "new_figure", "orbit_plot", "overlay_plot",
+           "pole_map_plot", "root_locus_plot", "save_figure", "simulation_plot", "track_panels",
+           "track_plot", "unsafe_set_plot"]

@@ -221,9 +221,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
                 )
         outputs.add(save_path, save)
     if plot_path is not None:
-        from swarmstab.stability.plotting import plot_simulation
+        from swarmstab.stability.plotting import save_figure, simulation_plot
 
-        outputs.add(plot_path, lambda tmp: plot_simulation(result, tmp))
+        figure = simulation_plot(result)
+        outputs.add(plot_path, lambda tmp: save_figure(figure, tmp))
     outputs.commit()
     if args.json:
         payload = dict(summaries[0])
@@ -411,11 +412,13 @@ def _cmd_readings(args: argparse.Namespace) -> int:
                                  client=client)
     write_text_atomic(out / "readings.json", json.dumps(json_ready(doc), indent=1,
                                                           allow_nan=False))
+    from swarmstab.stability.plotting import save_figure
     from swarmstab.support.outputs import write_atomic
-    from swarmstab.validation.plots import plot_factor_effects
+    from swarmstab.validation.plots import factor_effects_plot
     from swarmstab.validation.readings_text import summary_lines
 
-    write_atomic(out / "readings_effects.png", lambda p: plot_factor_effects(p, doc["factors"]))
+    write_atomic(out / "readings_effects.png",
+                 lambda p: save_figure(factor_effects_plot(doc["factors"]), p))
     if args.json:
         _print_json(doc)
         return 0
@@ -463,20 +466,14 @@ def _cmd_safety(args: argparse.Namespace) -> int:
     note = None if args.json or args.quiet else (lambda text: print(text, file=sys.stderr))
     result = unsafe_set(params, args.mode, args.grid, args.accuracy, progress=note)
     if plot_path is not None:
-        from swarmstab.stability.plotting import unsafe_set_plot
+        from swarmstab.stability.plotting import save_figure, unsafe_set_plot
         from swarmstab.stability.reachability import unsafe_slices
 
         title = (f"{args.mode} unsafe set (red): V = {args.speed:g} m/s, eta_max = "
                  f"{args.eta_max:g} m/s^2, R_c = {args.radius:g} m")
         fig = unsafe_set_plot(unsafe_slices(result), title, args.radius)
-
-        def draw(tmp: Path) -> None:
-            fmt = plot_path.suffix.lstrip(".")
-            fig.savefig(tmp, format=fmt, dpi=110,
-                        metadata={"Date": None} if fmt == "svg" else {})
-
         outputs = OutputSet()
-        outputs.add(plot_path, draw)
+        outputs.add(plot_path, lambda tmp: save_figure(fig, tmp))
         outputs.commit()
     d = result.as_dict()
     if args.json:
@@ -524,10 +521,11 @@ def _cmd_locus(args: argparse.Namespace) -> int:
     if args.eta_max is None and args.parameter != "eta_max":
         fixed += ", no load-factor limit"
     if plot_path is not None:
-        from swarmstab.stability.plotting import plot_loci
+        from swarmstab.stability.plotting import loci_plot, save_figure
         from swarmstab.support.outputs import write_atomic
 
-        write_atomic(plot_path, lambda tmp: plot_loci(tmp, {args.parameter: rows}, fixed))
+        write_atomic(plot_path,
+                     lambda tmp: save_figure(loci_plot({args.parameter: rows}, fixed), tmp))
     if args.json:
         _print_json([r.as_dict() for r in rows])
         return 0

@@ -10,11 +10,11 @@ from scipy.linalg import expm
 
 from swarmstab.stability import compiled
 from swarmstab.stability.linear import STATE_NAMES
-from swarmstab.stability.plotting import plot_loci, plot_overlay, plot_pole_map
+from swarmstab.stability.plotting import loci_plot, overlay_plot, pole_map_plot, save_figure
 from swarmstab.support.outputs import write_atomic
 from swarmstab.validation import eigen_fit, loci
 from swarmstab.validation.pair import pair_relative_trajectory
-from swarmstab.validation.plots import plot_census, plot_convergence, plot_radius
+from swarmstab.validation.plots import census_plot, convergence_plot, radius_plot
 
 #: The parameter grids of the eigenvalue loci (low, high, points): the one definition, read by
 #: ``validate eigen``'s figures and the report's.
@@ -37,7 +37,7 @@ def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) 
     fig_dir = _figure_dir(out)
     paths = []
     p = fig_dir / "eigen_convergence.png"
-    write_atomic(p, lambda tmp: plot_convergence(tmp, rows))
+    write_atomic(p, lambda tmp: save_figure(convergence_plot(rows), tmp))
     paths.append(p)
     x_eq = compiled.equilibrium_point()(V, k)
     direction = np.random.default_rng(eigen_fit.DIRECTION_SEED).uniform(-1, 1, 6)
@@ -47,17 +47,17 @@ def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) 
     J = compiled.relative_jacobian()(x_eq, (V, V, k, k))
     lin = np.array([expm(J * s) @ (x0 - x_eq) for s in t])
     p = fig_dir / "eigen_overlay.png"
-    write_atomic(p, lambda tmp: plot_overlay(tmp, t, rel - x_eq, lin, STATE_NAMES))
+    write_atomic(p, lambda tmp: save_figure(overlay_plot(t, rel - x_eq, lin, STATE_NAMES), tmp))
     paths.append(p)
     fitted = np.array([complex(*e) for e in rows[0]["fitted"]]) if rows else np.zeros(0)
     p = fig_dir / "eigen_poles.png"
-    write_atomic(p, lambda tmp: plot_pole_map(tmp, {
+    write_atomic(p, lambda tmp: save_figure(pole_map_plot({
         "derived": compiled.closed_form_eigenvalues()(V, k), "fitted (simulation)": fitted},
-        title=f"two-UAV poles, V={V:g}, k={k:g}"))
+        title=f"two-UAV poles, V={V:g}, k={k:g}"), tmp))
     paths.append(p)
     loci = eigen_loci(V, k)
     p = fig_dir / "eigen_loci.png"
-    write_atomic(p, lambda tmp: plot_loci(tmp, loci))
+    write_atomic(p, lambda tmp: save_figure(loci_plot(loci), tmp))
     paths.append(p)
     return paths
 
@@ -65,14 +65,14 @@ def eigen_figures(rows: list[dict], out: Path, V: float = 20.0, k: float = 1.0) 
 def radius_figures(rows: list[dict], out: Path) -> list[Path]:
     """``out/figures/radius.png``: measured radius against the derived and the paper's."""
     p = _figure_dir(out) / "radius.png"
-    write_atomic(p, lambda tmp: plot_radius(tmp, rows))
+    write_atomic(p, lambda tmp: save_figure(radius_plot(rows), tmp))
     return [p]
 
 
 def census_figures(rows: list[dict], out: Path) -> list[Path]:
     """``out/figures/census.png``: outcome fractions with their intervals."""
     p = _figure_dir(out) / "census.png"
-    write_atomic(p, lambda tmp: plot_census(tmp, rows))
+    write_atomic(p, lambda tmp: save_figure(census_plot(rows), tmp))
     return [p]
 
 
@@ -80,13 +80,14 @@ def nuav_figures(rows: list[dict], out: Path) -> list[Path]:
     """``out/figures/nuav.png``: the n-UAV rotating-frame spectra."""
     p = _figure_dir(out) / "nuav.png"
     spectra = {f"n={r['n']}": np.array([complex(*e) for e in r["eigenvalues"]]) for r in rows}
-    write_atomic(p, lambda tmp: plot_pole_map(tmp, spectra, "n-UAV rotating-frame spectrum"))
+    write_atomic(p, lambda tmp: save_figure(pole_map_plot(spectra, "n-UAV rotating-frame "
+                                                          "spectrum"), tmp))
     return [p]
 
 
 def basin_figures(blocks: list[dict], out: Path) -> list[Path]:
     """One image per basin slice under ``out/figures``."""
-    from swarmstab.stability.plotting import plot_basin
+    from swarmstab.stability.plotting import basin_plot
     from swarmstab.validation import basins
 
     fig_dir = _figure_dir(out)
@@ -100,8 +101,8 @@ def basin_figures(blocks: list[dict], out: Path) -> list[Path]:
         labels = ("heading of UAV 0 (rad)", "heading of UAV 1 (rad)") if s == "headings" \
             else ("x of UAV 2 (m)", "y of UAV 2 (m)")
         p = fig_dir / f"basin_{s}.png"
-        write_atomic(p, functools.partial(plot_basin, image=img, extent=extent,
-                                          outcomes=basins.OUTCOMES, xlabel=labels[0],
-                                          ylabel=labels[1], title=f"n = 3, slice '{s}'"))
+        write_atomic(p, functools.partial(save_figure, basin_plot(
+            img, extent=extent, outcomes=basins.OUTCOMES, xlabel=labels[0], ylabel=labels[1],
+            title=f"n = 3, slice '{s}'")))
         paths.append(p)
     return paths

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swarmstab.stability.plotting import plot_lines, plot_simulation
+from swarmstab.stability.plotting import lines_plot, save_figure, simulation_plot
 from swarmstab.stability.simulate import simulate
 from swarmstab.support.outputs import write_atomic
 from swarmstab.validation.reproduce import trajectory_cases
@@ -30,7 +30,7 @@ def trajectory_figures(out: Path, quick: bool = False) -> list[Path]:
             sc = replace(sc, horizon=min(sc.horizon, 60.0))
         result = simulate(sc)
         p = out / f"{name}.png"
-        write_atomic(p, functools.partial(plot_simulation, result))
+        write_atomic(p, functools.partial(save_figure, simulation_plot(result)))
         paths.append(p)
     return paths
 
@@ -50,9 +50,8 @@ def curve_figures(results: dict[str, list[dict]], out: Path) -> list[Path]:
                                          np.array([r["flock_size"] for r in sel]))
         if series:
             p = out / f"fig14{label}_flock_size.png"
-            write_atomic(p, functools.partial(plot_lines, series=series, xlabel="w_c",
-                                              ylabel="flock size (m)",
-                                              title="flock size against w_c"))
+            write_atomic(p, functools.partial(save_figure, lines_plot(
+                series, xlabel="w_c", ylabel="flock size (m)", title="flock size against w_c")))
             paths.append(p)
     t2 = results.get("table2", [])
     if t2:
@@ -65,8 +64,8 @@ def curve_figures(results: dict[str, list[dict]], out: Path) -> list[Path]:
                 bands[method] = (np.array([r["ci_low"] for r in sel]),
                                  np.array([r["ci_high"] for r in sel]))
         p = out / "fig23_table2_success.png"
-        write_atomic(p, lambda tmp: plot_lines(tmp, series, "sigma (m)", "success fraction",
-                                               "success against position noise", bands))
+        write_atomic(p, functools.partial(save_figure, lines_plot(
+            series, "sigma (m)", "success fraction", "success against position noise", bands)))
         paths.append(p)
     sr = results.get("sensor-range", [])
     if sr:
@@ -81,7 +80,7 @@ def curve_figures(results: dict[str, list[dict]], out: Path) -> list[Path]:
                                       np.array([r[key] for r in sel]))
             p = out / f"{fig}.png"
             label = key.replace("_", " ")
-            write_atomic(p, functools.partial(plot_lines, series=series, xlabel="rho (m)",
-                                              ylabel=label, title=f"{label} against rho"))
+            write_atomic(p, functools.partial(save_figure, lines_plot(
+                series, xlabel="rho (m)", ylabel=label, title=f"{label} against rho")))
             paths.append(p)
     return paths

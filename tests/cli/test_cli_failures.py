@@ -88,10 +88,10 @@ def test_the_cli_maps_lost_workers_and_os_errors(monkeypatch, capsys):
 def test_every_plot_format_offered_is_written(tmp_path, fmt):
     """Each suffix --plot accepts is a file matplotlib writes (JPEG, TIFF and WebP take no
     metadata argument: they failed with exit 70)."""
-    from swarmstab.stability.plotting import plot_lines
+    from swarmstab.stability.plotting import lines_plot, save_figure
 
     path = tmp_path / f"curve.{fmt}"
-    plot_lines(path, {"a": (np.arange(3.0), np.ones(3))}, "x", "y", "t")
+    save_figure(lines_plot({"a": (np.arange(3.0), np.ones(3))}, "x", "y", "t"), path)
     assert path.stat().st_size > 0
 
 

@@ -160,7 +160,7 @@ def test_failed_plot_removes_the_saved_file(tmp_path, capsys, monkeypatch):
     def broken(*_args, **_kwargs):
         raise InputError("plot failed on purpose")
 
-    monkeypatch.setattr(plotting, "plot_simulation", broken)
+    monkeypatch.setattr(plotting, "save_figure", broken)
     argv = ["simulate", "gca-3d", "--plot", str(tmp_path / "f.png"), "--save",
             str(tmp_path / "t.npz"), *SHORT]
     code, _, _ = _outcome(capsys, argv)
