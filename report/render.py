@@ -85,7 +85,7 @@ FOLD_LENGTH = 160
 LONG_MATH = 180
 #: A caption's own number: ``Table R6.2.`` or ``Figure R8.1.`` (the report's, apart from the
 #: paper's numbers).
-_NUMBERED = re.compile(r"^(Table|Figure) (R[\d.]*\d[a-z]?)\b")
+_NUMBERED = re.compile(r"^(Table|Figure) (R(?:[A-Z]|\d+)(?:\.\d+)*[a-z]?)\b")
 
 
 def caption_anchor(caption: str) -> str:
@@ -169,6 +169,12 @@ def to_markdown(blocks: list[Block]) -> str:
     """GitHub-flavoured Markdown with ``$$`` display math."""
     out: list[str] = []
     for b in _flat(blocks):
+        # an explicit anchor (an errata item, a numbered table, figure or equation) as an HTML
+        # anchor, since GitHub derives a heading's own from its text
+        anchor = (b.anchor or caption_anchor(b.caption)) if isinstance(b, (Table, Figure)) \
+            else b.anchor if isinstance(b, (Heading, Math)) else ""
+        if anchor:
+            out.append(f'<a id="{anchor}"></a>')
         if isinstance(b, Heading):
             out.append("#" * b.level + " " + b.text)
         elif isinstance(b, Contents):
