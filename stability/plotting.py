@@ -66,9 +66,11 @@ def save_figure(fig: Figure, path: Path | str, **kw: Any) -> None:
     # none, and refuse the argument)
     stamp = {"svg": {"Date": None}, "pdf": {"CreationDate": None}, "png": {},
              "eps": {}, "ps": {}}.get(fmt)
+    options: dict[str, Any] = {"format": fmt, "dpi": 110, **kw}
+    if stamp is not None:
+        options["metadata"] = stamp
     with matplotlib.rc_context({"svg.hashsalt": "swarmstab"}):
-        fig.savefig(path, format=fmt, dpi=110, **({} if stamp is None else {"metadata": stamp}),
-                    **kw)
+        fig.savefig(path, **options)
 
 
 #: Axis labels with units of the swept parameters of :func:`plot_loci`.

@@ -12,6 +12,7 @@ Angles are given in degrees at input and held in radians inside the simulator.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
@@ -404,6 +405,17 @@ class Scenario:
         except InputError as err:
             raise InputError(f"safety = 'hj': {err}") from None
         check_grid(self.safety_grid, params.r_c, params.s, self.safety_mode)
+
+    def replace(self, **changes: Any) -> Scenario:
+        """A copy with the fields in ``changes`` replaced, validated as any scenario is (a bad
+        value, or a field that does not exist, is refused with
+        :class:`~swarmstab.derivations.errors.InputError`)."""
+        known = {f.name for f in fields(self)}
+        unknown = sorted(set(changes) - known)
+        if unknown:
+            raise InputError(f"Scenario has no field {unknown[0]!r} (fields: "
+                             f"{', '.join(sorted(known))})")
+        return dataclasses.replace(self, **changes)
 
     # --- derived values -----------------------------------------------------------------
     @property

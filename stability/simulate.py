@@ -74,6 +74,27 @@ class SimulationResult:
     overrides: np.ndarray | None = None
     backend: str = "numpy"
 
+    @property
+    def metrics(self) -> list[dict[str, Any]]:
+        """Every run's :meth:`summary`, in the order of :attr:`seeds` (plain dicts)."""
+        return [self.summary(b) for b in range(len(self.seeds))]
+
+    def to_frame(self) -> Any:
+        """:attr:`metrics` as a pandas DataFrame, one row per run (pandas, the ``frames``
+        extra, is imported only here; per-group values stay lists)."""
+        try:
+            import pandas as pd
+        except ImportError as exc:  # an optional dependency
+            raise InputError("to_frame needs pandas: pip install 'swarmstab[frames]'") from exc
+        return pd.DataFrame(self.metrics)
+
+    def plot(self, run: int = 0, fig: Any = None) -> Any:
+        """The trajectory figure of run ``run``
+        (:func:`~swarmstab.stability.plotting.simulation_plot`); returns the Figure."""
+        from swarmstab.stability.plotting import simulation_plot
+
+        return simulation_plot(self, run, fig)
+
     def override_fraction(self, run: int = 0) -> float:
         """Fraction of the run's UAV-steps at which the safety filter changed the command."""
         if self.overrides is None:

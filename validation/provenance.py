@@ -8,8 +8,8 @@ through others, at the top or inside a function (:func:`module_sources`), and th
 the version of the function's module. The journal of the runner and the results store both
 key on them, so a row computed under other parameters or other code is never taken for a
 current one, and a change recomputes only the experiments whose code it touches. A module
-counts by its code (:func:`code_text`): its docstrings, comments and blank lines are left out,
-so documenting a module recomputes nothing.
+counts by its code (:func:`code_text`): its docstrings, its ``__all__``, comments and blank
+lines are left out, so documenting a module or naming its public names recomputes nothing.
 """
 
 from __future__ import annotations
@@ -85,11 +85,23 @@ def module_sources(module: str) -> tuple[Path, ...]:
     return tuple(sorted(seen))
 
 
-def _docstring_lines(tree: ast.AST) -> dict[int, str | None]:
-    """The lines of every statement that is a bare string (a docstring, or an attribute's
-    documentation string), in any body of the module: ``None`` (left out), or ``"pass"`` for
-    the first line of a string that is its body's only statement (so the rest still parses)."""
+def _is_export_list(stmt: ast.stmt) -> bool:
+    """``__all__ = [...]`` (or ``+=``, or annotated): which names are public, not a number."""
+    targets = (stmt.targets if isinstance(stmt, ast.Assign) else
+               [stmt.target] if isinstance(stmt, (ast.AugAssign, ast.AnnAssign)) else [])
+    return any(isinstance(t, ast.Name) and t.id == "__all__" for t in targets)
+
+
+def _inert_lines(tree: ast.Module) -> dict[int, str | None]:
+    """The lines that cannot change a number: every statement that is a bare string (a
+    docstring, or an attribute's documentation string) in any body of the module, and the
+    module's ``__all__``. ``None``: left out; ``"pass"``: the first line of a string that is
+    its body's only statement (so that the rest still parses)."""
     lines: dict[int, str | None] = {}
+    for stmt in tree.body:
+        if _is_export_list(stmt):
+            for line in range(stmt.lineno, (stmt.end_lineno or stmt.lineno) + 1):
+                lines[line] = None
     for node in ast.walk(tree):
         for name in ("body", "orelse", "finalbody"):
             body = getattr(node, name, None)
@@ -107,10 +119,10 @@ def _docstring_lines(tree: ast.AST) -> dict[int, str | None]:
 
 def code_text(source: str) -> str:
     """A module's source without what cannot change a number: docstrings (statements that are
-    a bare string), comments, trailing spaces and blank lines. The same on every Python
-    version: it keeps the source's own text, only dropping lines and the ends of lines, and
-    what is left is a module that still compiles."""
-    docstrings = _docstring_lines(ast.parse(source))
+    a bare string), the ``__all__`` list, comments, trailing spaces and blank lines. The same
+    on every Python version: it keeps the source's own text, only dropping lines and the ends
+    of lines, and what is left is a module that still compiles."""
+    docstrings = _inert_lines(ast.parse(source))
     comment_at: dict[int, int] = {}
     for token in tokenize.generate_tokens(io.StringIO(source).readline):
         if token.type == tokenize.COMMENT:

@@ -54,3 +54,18 @@ def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
         plotting.save_figure(fig, a)
         plotting.save_figure(fig, b)
         assert a.read_bytes() == b.read_bytes(), suffix
+
+
+def test_a_simulation_result_carries_its_metrics_frame_and_plot():
+    pd = pytest.importorskip("pandas")
+    from matplotlib.figure import Figure
+
+    from swarmstab.stability.scenario import PRESETS
+    from swarmstab.stability.simulate import simulate
+
+    res = simulate(PRESETS["gca-2d-head-on"].replace(horizon=10.0), seeds=range(2))
+    assert [m["seed"] for m in res.metrics] == [0, 1]
+    assert res.metrics[1] == res.summary(1)
+    frame = res.to_frame()
+    assert isinstance(frame, pd.DataFrame) and list(frame["seed"]) == [0, 1]
+    assert isinstance(res.plot(run=1), Figure)

@@ -78,3 +78,13 @@ def test_direct_construction_validates():
         Scenario(groups=())
     with pytest.raises(InputError, match="needs at least two groups"):
         Scenario(groups=(Group(name="A", size=2),), avoidance="gca")
+
+
+def test_replace_returns_a_validated_copy_and_names_a_bad_field():
+    base = PRESETS["gca-2d-head-on"]
+    sc = base.replace(sigma=5.0)
+    assert sc.sigma == 5.0 and base.sigma == 0.0 and sc.groups == base.groups
+    with pytest.raises(InputError, match="sigma must be within"):
+        base.replace(sigma=-1.0)
+    with pytest.raises(InputError, match="no field 'sigmaa'"):
+        base.replace(sigmaa=1.0)

@@ -96,6 +96,7 @@ def test_a_module_counts_by_its_code_not_its_documentation():
                   '    # the increment\n    return x + 1\n\n\n#: the value\nY = 2\n'
                   '"""Y\'s doc."""\n')
     assert code_text(documented) == code_text(base)
+    assert code_text(base + '__all__ = [\n    "f",\n]\n__all__ += ["Y"]\n') == code_text(base)
     assert code_text(base.replace("x + 1", "x + 2")) != code_text(base)
     # a '#' inside a string is code, not a comment
     assert code_text('s = "#a"\n') != code_text('s = "#b"\n')
