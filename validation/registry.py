@@ -20,9 +20,7 @@ Examples
 >>> get("tabel1")
 Traceback (most recent call last):
 ...
-swarmstab.derivations.errors.InputError: experiment must be one of eigen, radius, census, \
-nuav, orbits, basins, safety, backends, table1, table2, fig14, sensor-range, sensitivity, \
-encounters, readings, neutral, got 'tabel1'
+swarmstab.derivations.errors.InputError: experiment must be one of eigen, radius, ..., got 'tabel1'
 """
 
 from __future__ import annotations
