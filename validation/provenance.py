@@ -140,6 +140,12 @@ def code_text(source: str) -> str:
     return "\n".join(kept) + "\n"
 
 
+@functools.cache
+def _file_code(path: Path) -> bytes:
+    """:func:`code_text` of one source file (read once per process)."""
+    return code_text(path.read_text(encoding="utf-8")).encode()
+
+
 def _data_files() -> list[Path]:
     return sorted(p for package in PACKAGES for p in (ROOT / package).rglob("*.csv")
                   if "__pycache__" not in p.parts)
@@ -161,7 +167,7 @@ def code_version(module: str | None = None) -> str:
     h = hashlib.sha256()
     for path in (p for p in sources if _numeric(p)):
         h.update(str(path.relative_to(ROOT)).encode())
-        h.update(code_text(path.read_text(encoding="utf-8")).encode())
+        h.update(_file_code(path))
     for path in _data_files():
         h.update(str(path.relative_to(ROOT)).encode())
         h.update(path.read_bytes())

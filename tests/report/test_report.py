@@ -39,8 +39,8 @@ def test_every_errata_item_has_its_block_with_its_verdict(built):
     # letters is left in a formula once its commands and \text{} parts are taken out
     errata = md[md.index("## 3. "):md.index("## 4. ")]
     for formula in re.findall(r"\$\$?([^$]+)\$\$?", errata):
-        bare = re.sub(r"\\(text|mathrm|operatorname|rm)\s*\{[^}]*\}|\\[A-Za-z]+", " ",
-                      formula)
+        bare = re.sub(r"\\(text|mathrm|operatorname|rm|begin|end)\s*\{[^}]*\}|\\[A-Za-z]+",
+                      " ", formula)
         assert not re.search(r"[A-Za-z]{5,}", bare), formula[:80]
     assert "<details>" not in page[page.index("id='eq-32'"):page.index("id='eq-33'")]
 

@@ -34,9 +34,11 @@ def tree(tmp_path, monkeypatch):
     monkeypatch.setattr(provenance, "ROOT", tmp_path)
     provenance.module_sources.cache_clear()
     provenance.code_version.cache_clear()
+    provenance._file_code.cache_clear()
     yield tmp_path
     provenance.module_sources.cache_clear()
     provenance.code_version.cache_clear()
+    provenance._file_code.cache_clear()
 
 
 def _names(paths: tuple[Path, ...], root: Path) -> set[str]:
@@ -58,6 +60,7 @@ def _edit(tree: Path, name: str) -> dict[str, str]:
     with (tree / name).open("a") as fh:
         fh.write("CHANGED = 1\n")
     provenance.code_version.cache_clear()
+    provenance._file_code.cache_clear()
     return {str(m): before[m] != provenance.code_version(m) for m in before}
 
 
