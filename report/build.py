@@ -22,6 +22,7 @@ import numpy as np
 from swarmstab.derivations.errata import ErratumResult
 from swarmstab.derivations.errors import InputError
 from swarmstab.report.backends_section import backends_section
+from swarmstab.report.figure_dir import KEY_SENTENCE, FigureDir, figures_key, stated_key
 from swarmstab.report.findings import VERDICT, erratum_anchor, findings_section
 from swarmstab.report.render import (
     Block,
@@ -186,7 +187,7 @@ def nuav_section(tex: dict[str, str]) -> list[Block]:
     ]
 
 
-def validation_section(res: dict, fig_dir: Path) -> list[Block]:
+def validation_section(res: dict, fig_dir: FigureDir) -> list[Block]:
     from swarmstab.validation.eigen_fit import observed_orders
 
     eig, rad, cen, nu = res["eigen"], res["radius"], res["census"], res["nuav"]
@@ -259,30 +260,29 @@ def validation_section(res: dict, fig_dir: Path) -> list[Block]:
     return out
 
 
-def _validation_figures(res: dict, fig_dir: Path) -> list[tuple[Path, str]]:
-    from swarmstab.stability.plotting import loci_plot, root_locus_plot, save_figure
+def _validation_figures(res: dict, fig_dir: FigureDir) -> list[tuple[Path, str]]:
+    from swarmstab.stability.plotting import loci_plot, root_locus_plot
     from swarmstab.validation.loci import loci as loci_of
     from swarmstab.validation.plots import census_plot, convergence_plot
 
-    fig_dir.mkdir(parents=True, exist_ok=True)
     made = []
     p = fig_dir / "eigen_convergence.svg"
-    write_atomic(p, lambda t: save_figure(convergence_plot(res["eigen"]), t))
+    fig_dir.draw(p, lambda: convergence_plot(res["eigen"]))
     made.append((p, "Figure R6.1. Eigenvalue error against the perturbation epsilon and the "
                  "step dt."))
     loci = loci_of(res["loci"])
     p = fig_dir / "eigen_loci.svg"
-    write_atomic(p, lambda t: save_figure(loci_plot(
-        loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad, w_c = 1"), t))
+    fig_dir.draw(p, lambda: loci_plot(loci, "held fixed: V = 20 m/s, k = 1 m/s^2 per rad, "
+                                      "w_c = 1"))
     made.append((p, "Figure R6.2. Real parts of the two-UAV eigenvalues along k, the speed V2 "
                  "of UAV 2 and the load-factor limit eta_max (V = 20 m/s, k = 1)."))
     p = fig_dir / "root_locus.svg"
-    write_atomic(p, lambda t: save_figure(root_locus_plot(loci), t))
+    fig_dir.draw(p, lambda: root_locus_plot(loci))
     made.append((p, "Figure R6.3. The root locus: the same eigenvalues in the complex plane, "
                  "coloured by the swept parameter; the arrows run from its first to its last "
                  "value."))
     p = fig_dir / "census.svg"
-    write_atomic(p, lambda t: save_figure(census_plot(res["census"]), t))
+    fig_dir.draw(p, lambda: census_plot(res["census"]))
     made.append((p, "Figure R6.4. Outcome census with 95 % intervals."))
     return made
 
@@ -340,8 +340,8 @@ def fig14_appendix(f14: list[dict]) -> Table:
                  "quartiles and range (Figure R7.3 shows every run).")
 
 
-def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
-    from swarmstab.stability.plotting import distributions_plot, lines_plot, save_figure
+def reproduction_section(res: dict, fig_dir: FigureDir) -> list[Block]:
+    from swarmstab.stability.plotting import distributions_plot, lines_plot
     from swarmstab.validation.plots import table1_grid_plot
     from swarmstab.validation.reproduce import claims_summary
 
@@ -350,7 +350,7 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
     a1 = [r["agree"] for r in t1]
     a2, a2w = [r["agree"] for r in t2], [r["agree_within"] for r in t2]
     grid = fig_dir / "table1_grid.svg"
-    write_atomic(grid, lambda t: save_figure(table1_grid_plot(t1), t))
+    fig_dir.draw(grid, lambda: table1_grid_plot(t1))
     series = {}
     for method in ("GCA", "ICA"):
         sel = sorted((r for r in sr if r["method"] == method), key=lambda r: r["rho"])
@@ -358,14 +358,14 @@ def reproduction_section(res: dict, fig_dir: Path) -> list[Block]:
                           ("mean_pitch_deviation_deg", "pitch")):
             series[f"{method} {what}"] = (np.array([r["rho"] for r in sel]),
                                           np.array([r[key] for r in sel]))
-    write_atomic(fig_dir / "sensor_range_deviation.svg", lambda t: save_figure(lines_plot(
+    fig_dir.draw(fig_dir / "sensor_range_deviation.svg", lambda: lines_plot(
         series, xlabel="sensor range rho (m)", ylabel="mean largest deviation (deg)",
-        title="deviation from the original course"), t))
+        title="deviation from the original course"))
     f14_sorted = sorted(f14, key=lambda r: (r["w_d"], r["w_h"], r["w_c"]))
-    write_atomic(fig_dir / "fig14_flock_sizes.svg", lambda t: save_figure(distributions_plot(
+    fig_dir.draw(fig_dir / "fig14_flock_sizes.svg", lambda: distributions_plot(
         {f"w_c {r['w_c']:g}, w_d {r['w_d']:g}, w_h {r['w_h']:g}": np.array(r["flock_sizes"])
          for r in f14_sorted}, xlabel="weights", ylabel="flock size (m)",
-        title="Figure 14: flock size of every run (red: median and quartiles)"), t))
+        title="Figure 14: flock size of every run (red: median and quartiles)"))
     spread = [r for r in f14 if np.percentile(r["flock_sizes"], 75)
               > 2 * np.percentile(r["flock_sizes"], 25)]
     return [
@@ -460,11 +460,11 @@ def _paper_panels(caption: str, titles: list[str]) -> str:
     return f"its (a) is our {span(ours_traj)}, its (b) our {span(ours_rest)}"
 
 
-def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
+def encounters_section(rows: list[dict], fig_dir: FigureDir) -> list[Block]:
     """The paper's trajectory figures, ours, drawn from the stored tracks: each with our
     panels, the paper's caption mapped onto them, and a verdict that counts collisions within
     groups (the paper: "a non-zero D_min ensures no collision within the group")."""
-    from swarmstab.stability.plotting import Track, save_figure, track_panels, track_plot
+    from swarmstab.stability.plotting import Track, track_panels, track_plot
     from swarmstab.validation import paper_data
     from swarmstab.validation.reproduce import trajectory_cases
 
@@ -491,7 +491,7 @@ def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
         track = Track.from_row(r["track"], sc.name, tuple(g.name for g in sc.groups),
                                sc.collision_radius, int(r["seed"]))
         path = fig_dir / f"encounter_{name}.svg"
-        write_atomic(path, functools.partial(save_figure, track_plot(track)))
+        fig_dir.draw(path, functools.partial(track_plot, track))
         titles = track_panels(track.positions.shape[2], len(track.names))
         verdict = "agrees" if r["agree"] else "differs"
         measures = (f"{r['collisions_within']} collisions within groups (D_min within "
@@ -517,7 +517,7 @@ def encounters_section(rows: list[dict], fig_dir: Path) -> list[Block]:
     return out
 
 
-def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
+def attractors_section(res: dict, fig_dir: FigureDir) -> list[Block]:
     """Section 10: the periodic orbits, their multipliers, the basins, the load-limited
     family, and the verdict on the paper's claim."""
     found = [r for r in res["orbits"] if r.get("orbit")]
@@ -527,20 +527,20 @@ def attractors_section(res: dict, fig_dir: Path) -> list[Block]:
             *_neutral_blocks(res["neutral"]), *_attractor_verdict(res["orbits"], found)]
 
 
-def _orbit_figures(found: list[dict], fig_dir: Path) -> list[Block]:
+def _orbit_figures(found: list[dict], fig_dir: FigureDir) -> list[Block]:
     """Figures R10.1-: each orbit's paths over one period of its pair distances, and the pair
     distances (from the path stored in its row)."""
-    from swarmstab.stability.plotting import orbit_plot, save_figure
+    from swarmstab.stability.plotting import orbit_plot
 
     out: list[Block] = []
     for r in found:
         o = r["orbit"]
         path = fig_dir / f"orbit_n{r['n']}_{r['dims']}d.svg"
         x, y = np.array(o["path"]["x"]), np.array(o["path"]["y"])
-        write_atomic(path, functools.partial(save_figure, orbit_plot(
-            np.array(o["path"]["t"]), x, y,
+        fig_dir.draw(path, functools.partial(
+            orbit_plot, np.array(o["path"]["t"]), x, y,
             title=f"n = {r['n']}, {r['dims']}D start (seed {r['seed']}): period "
-                  f"{_g(o['period'])} s, shape period {_g(o['distance_period'])} s")))
+                  f"{_g(o['period'])} s, shape period {_g(o['distance_period'])} s"))
         out.append(Figure(f"figures/{path.name}", f"Figure R10.{len(out) + 1}. The periodic "
                           f"orbit of n = {r['n']} UAVs ({r['dims']}D start, seed {r['seed']}) "
                           f"over one period of its pair distances "
@@ -549,7 +549,7 @@ def _orbit_figures(found: list[dict], fig_dir: Path) -> list[Block]:
     return out
 
 
-def _orbit_blocks(orbits: list[dict], found: list[dict], fig_dir: Path) -> list[Block]:
+def _orbit_blocks(orbits: list[dict], found: list[dict], fig_dir: FigureDir) -> list[Block]:
     """Tables R10.1-R10.2 (the orbits and their multipliers), their figures and the census ends
     not refined."""
     orbit_rows = []
@@ -617,9 +617,9 @@ def _orbit_blocks(orbits: list[dict], found: list[dict], fig_dir: Path) -> list[
     return out
 
 
-def _basin_blocks(blocks: list[dict], fig_dir: Path, first: int) -> list[Block]:
+def _basin_blocks(blocks: list[dict], fig_dir: FigureDir, first: int) -> list[Block]:
     """The basin figures (numbered from ``first``) and Table R10.3 (area fractions)."""
-    from swarmstab.stability.plotting import basin_plot, save_figure
+    from swarmstab.stability.plotting import basin_plot
     from swarmstab.validation import basins
 
     out: list[Block] = []
@@ -632,10 +632,10 @@ def _basin_blocks(blocks: list[dict], fig_dir: Path, first: int) -> list[Block]:
         labels = ("heading of UAV 0 (rad)", "heading of UAV 1 (rad)") if s == "headings" \
             else ("x of UAV 2 (m)", "y of UAV 2 (m)")
         path = fig_dir / f"basin_{s}.svg"
-        write_atomic(path, functools.partial(save_figure, basin_plot(
-            img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
+        fig_dir.draw(path, functools.partial(
+            basin_plot, img, extent=(ua[0] - hu, ua[-1] + hu, va[0] - hv, va[-1] + hv),
             outcomes=basins.OUTCOMES, xlabel=labels[0], ylabel=labels[1],
-            title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts")))
+            title=f"n = 3, slice '{s}', {img.shape[0]} x {img.shape[1]} starts"))
         out.append(Figure(f"figures/{path.name}", f"Figure R10.{first + len(out)}. Basin of each "
                           f"outcome on the '{s}' slice (`swarmstab.validation.basins`)."))
     out.append(Table(("slice", "outcome", "area fraction [95% CI]", "starts"),
@@ -707,7 +707,7 @@ def _tally(verdicts: list[dict], prefix: str) -> str:
             f"reproducible under any reading tried")
 
 
-def audit_section(doc: dict, fig_dir: Path) -> list[Block]:
+def audit_section(doc: dict, fig_dir: FigureDir) -> list[Block]:
     """Section 9: the readings audit (:mod:`swarmstab.validation.readings`)."""
     return [*_audit_design(doc, fig_dir), *_audit_comparison(doc), *_audit_verdicts(doc)]
 
@@ -719,9 +719,8 @@ _AUDIT_HEADS = ("all items", "Table 1", "Table 2 (D_min within)", "Table 2 (D_mi
                 "claims", "showcase", "D_min within (m)")
 
 
-def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
+def _audit_design(doc: dict, fig_dir: FigureDir) -> list[Block]:
     """The audit's factors, its design and the effects (Tables R9.1-R9.3, Figure R9.1)."""
-    from swarmstab.stability.plotting import save_figure
     from swarmstab.validation.plots import factor_effects_plot
 
     d = doc["design"]
@@ -731,7 +730,7 @@ def _audit_design(doc: dict, fig_dir: Path) -> list[Block]:
         else "main effects may be aliased with two-factor interactions"
     units = {s["score"]: s["unit"] for s in doc["scores"]}
     path = fig_dir / "readings_effects.svg"
-    write_atomic(path, functools.partial(save_figure, factor_effects_plot(doc["factors"])))
+    fig_dir.draw(path, functools.partial(factor_effects_plot, doc["factors"]))
     keys, heads = _AUDIT_KEYS, _AUDIT_HEADS
 
     out: list[Block] = [
@@ -851,12 +850,17 @@ def build_kind(directory: Path) -> str | None:
     return "quick" if found.group(1) else "full"
 
 
-def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None) -> list[Path]:
-    """Write every file of the report into the (new, empty) ``out_dir``."""
-    fig_dir = out_dir / "figures"
-    fig_dir.mkdir(parents=True, exist_ok=True)
+def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None,
+            replacing: Path | None = None) -> list[Path]:
+    """Write every file of the report into the (new, empty) ``out_dir``; the figures of the
+    report in ``replacing`` are copied instead of drawn when it states this build's figures
+    key (:mod:`swarmstab.report.figure_dir`)."""
     results = {name: store.load_or_compute(name, quick, jobs, scheduler)[0]
                for name in EXPERIMENTS}
+    key = figures_key(results, quick)
+    reuse = (replacing / "figures" if replacing is not None and stated_key(replacing) == key
+             else None)
+    fig_dir = FigureDir(out_dir / "figures", reuse)
     version = store.code_version()
     sizes = "; ".join(f"{name} {store.describe_sizes(name, rows)}"
                       for name, rows in results.items())
@@ -898,12 +902,13 @@ def _render(out_dir: Path, quick: bool, jobs: int, scheduler: str | None = None)
         Heading(2, "Build"),
         Para(f"Result sizes: {sizes}. Simulations: the {store.backend()} backend. Every result "
              "comes from the results store (`validation/results/`), keyed by the code of the "
-             "modules each experiment imports."),
+             "modules each experiment imports; the figures are drawn from those rows by the "
+             "report's code, both hashed in the figures key. " + KEY_SENTENCE.format(key=key)),
     ]
     (out_dir / "derivation.md").write_text(to_markdown(blocks), encoding="utf-8")
     (out_dir / "derivation.html").write_text(to_html(blocks, out_dir, TITLE), encoding="utf-8")
     return [out_dir / "derivation.md", out_dir / "derivation.html",
-            *sorted(fig_dir.glob("*.svg"))]
+            *sorted(fig_dir.path.glob("*.svg"))]
 
 
 def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1,
@@ -916,7 +921,7 @@ def build(out_dir: Path | None = None, quick: bool = False, jobs: int = 1,
     """
     out_dir = default_out_dir() if out_dir is None else out_dir
     with tempfile.TemporaryDirectory(prefix="swarmstab-report-") as tmp:
-        built = _render(Path(tmp), quick, jobs, scheduler)
+        built = _render(Path(tmp), quick, jobs, scheduler, replacing=out_dir)
         (out_dir / "figures").mkdir(parents=True, exist_ok=True)
         written = []
         for path in built:

@@ -5,12 +5,15 @@ objectives. Every number comes from the rows of ``swarmstab validate safety``.""
 from __future__ import annotations
 
 import functools
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from swarmstab.report.figure_dir import FigureDir
 from swarmstab.report.render import Block, Code, Figure, Heading, Math, Para, Table
-from swarmstab.support.outputs import write_atomic
+
+if TYPE_CHECKING:
+    import matplotlib.figure
 
 KINDS = (("table1", "Table 1 cells"), ("table2", "Table 2 cells"), ("preset", "presets"),
          ("stress", "stress scenarios"))
@@ -20,12 +23,12 @@ def _g(x: float | None, digits: int = 4) -> str:
     return "-" if x is None else f"{float(x):.{digits}g}"
 
 
-def _draw(path: Path, row: dict) -> None:
-    from swarmstab.stability.plotting import save_figure, unsafe_set_plot
+def _draw(row: dict) -> matplotlib.figure.Figure:
+    from swarmstab.stability.plotting import unsafe_set_plot
 
     title = (f"{row['mode']} unsafe set (red): V = {row['V']:g} m/s, eta_max = "
              f"{row['eta_max']:g} m/s^2, R_c = {row['radius']:g} m")
-    save_figure(unsafe_set_plot(row["slices"], title, row["radius"]), path)
+    return unsafe_set_plot(row["slices"], title, row["radius"])
 
 
 def _sum(rows: list[dict], key: str) -> int:
@@ -42,7 +45,7 @@ def _mean(rows: list[dict], key: str) -> float | None:
     return float(np.mean(vals)) if vals else None
 
 
-def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path,
+def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: FigureDir,
                    tex: dict[str, str]) -> list[Block]:
     """The section's blocks; its figures are written into ``fig_dir``; ``tex`` holds the
     derived encounter (:mod:`swarmstab.validation.derived`)."""
@@ -92,7 +95,7 @@ def safety_section(rows: list[dict], sensor_rows: list[dict], fig_dir: Path,
                      "R_c = 10 m."))
     for r in sets:
         path = fig_dir / f"safety_{r['mode']}.svg"
-        write_atomic(path, functools.partial(_draw, row=r))
+        fig_dir.draw(path, functools.partial(_draw, r))
         out.append(Figure(f"figures/{path.name}",
                           f"The {r['mode']} unsafe set: where UAV 2 may be, in UAV 1's body "
                           "frame, for the pair to be unable to avoid collision, at four "

@@ -118,3 +118,26 @@ def test_the_report_computes_nothing_while_it_writes(tmp_path):
                  or (f.endswith("sympy/simplify/simplify.py") and n == "simplify")
                  or (f.endswith("validation/runner.py") and n == "run_tasks")]
     assert forbidden == []
+
+
+def test_a_rebuild_from_the_same_rows_copies_the_figures_and_check_draws(built, tmp_path,
+                                                                         monkeypatch):
+    """Building over a report with the same figures key draws nothing (the figures are the
+    same bytes); ``--check`` draws every figure itself."""
+    from swarmstab.report import figure_dir
+    from swarmstab.stability import plotting
+
+    out, files = built
+    again = tmp_path / "again"
+    shutil.copytree(out, again)
+    drawn: list[str] = []
+    real = plotting.save_figure
+    monkeypatch.setattr(plotting, "save_figure",
+                        lambda fig, path, **kw: (drawn.append(str(path)), real(fig, path, **kw)))
+    rebuilt = report_build.build(again, quick=True)
+    assert drawn == []
+    for a, b in zip(sorted(files), sorted(rebuilt), strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    assert figure_dir.stated_key(again) == figure_dir.stated_key(out) is not None
+    assert report_build.check(quick=True, committed_dir=again) == []
+    assert len(drawn) == sum(1 for p in files if p.suffix == ".svg")
