@@ -130,10 +130,15 @@ class Group:
 
 @dataclass(frozen=True, kw_only=True)
 class Scenario:
-    """A complete simulation case; see the module docstring.
+    """A complete simulation case; see the module docstring. The fields are keyword-only and
+    validated on construction; each value is unstated in the paper unless a section is cited.
 
-    Attributes (unstated in the paper unless a section is cited)
+    Parameters
     ----------
+    name
+        The case's name (a preset's, or ``custom``).
+    groups
+        The clusters (:class:`Group`: name, size, initial spread, spacing, heading).
     dims
         2 (z and pitch held at zero: the vertical law is switched off) or 3.
     V, k
@@ -208,7 +213,7 @@ class Scenario:
         Pairs closer than this are a collision (10 m).
     integrator
         ``rk4`` (rules at every stage) or ``sampled`` (commands held over a step).
-    neighbour_search
+    neighbour_search, dense_limit
         ``auto`` (all pairs up to ``dense_limit`` UAVs per run, k-d tree beyond),
         ``all-pairs`` or ``kdtree``.
     record_every
@@ -407,9 +412,29 @@ class Scenario:
         check_grid(self.safety_grid, params.r_c, params.s, self.safety_mode)
 
     def replace(self, **changes: Any) -> Scenario:
-        """A copy with the fields in ``changes`` replaced, validated as any scenario is (a bad
-        value, or a field that does not exist, is refused with
-        :class:`~swarmstab.derivations.errors.InputError`)."""
+        """A copy with some fields replaced, validated as any scenario is.
+
+        Parameters
+        ----------
+        **changes
+            Field names and their new values.
+
+        Returns
+        -------
+        Scenario
+            The copy.
+
+        Raises
+        ------
+        InputError
+            For a bad value or a field that does not exist, naming it.
+
+        Examples
+        --------
+        >>> from swarmstab.stability.scenario import PRESETS
+        >>> PRESETS["gca-3d"].replace(sigma=10.0).sigma
+        10.0
+        """
         known = {f.name for f in fields(self)}
         unknown = sorted(set(changes) - known)
         if unknown:

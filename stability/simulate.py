@@ -30,9 +30,10 @@ Progress = Callable[[int, int], None]
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """Trajectories and metrics of a batch of runs of one scenario.
+    """Trajectories and metrics of a batch of runs of one scenario (made by
+    :func:`simulate`).
 
-    Attributes
+    Parameters
     ----------
     scenario, seeds
         What produced the result; run ``b`` used ``seeds[b]``.
@@ -44,10 +45,11 @@ class SimulationResult:
         Group index of each UAV, shape ``(N,)``.
     series
         Frame metrics (see :mod:`swarmstab.stability.metrics`).
-    min_separation, min_separation_between, collisions, collisions_within,
-    collisions_between, safety
-        Per-run values from the per-step pair distances (events: a pair entering the
-        collision radius).
+    min_separation, min_separation_between, safety
+        Per-run values from the per-step pair distances.
+    collisions, collisions_within, collisions_between
+        Per-run counts of events (a pair entering the collision radius): all, within a
+        group, between groups.
     collision_pairs
         Per run, the pairs ``(i, j)`` (UAV indices, ``i < j``) ever within the collision
         radius.
@@ -80,8 +82,14 @@ class SimulationResult:
         return [self.summary(b) for b in range(len(self.seeds))]
 
     def to_frame(self) -> Any:
-        """:attr:`metrics` as a pandas DataFrame, one row per run (pandas, the ``frames``
-        extra, is imported only here; per-group values stay lists)."""
+        """:attr:`metrics` as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per run (per-group values stay lists); pandas, the ``frames`` extra, is
+            imported only here.
+        """
         try:
             import pandas as pd
         except ImportError as exc:  # an optional dependency
@@ -89,14 +97,37 @@ class SimulationResult:
         return pd.DataFrame(self.metrics)
 
     def plot(self, run: int = 0, fig: Any = None) -> Any:
-        """The trajectory figure of run ``run``
-        (:func:`~swarmstab.stability.plotting.simulation_plot`); returns the Figure."""
+        """The trajectory figure of one run (:func:`~swarmstab.stability.plotting.simulation_plot`).
+
+        Parameters
+        ----------
+        run
+            Which run of the batch.
+        fig
+            A matplotlib Figure to draw into (default: a new one).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure; the caller shows or saves it.
+        """
         from swarmstab.stability.plotting import simulation_plot
 
         return simulation_plot(self, run, fig)
 
     def override_fraction(self, run: int = 0) -> float:
-        """Fraction of the run's UAV-steps at which the safety filter changed the command."""
+        """Fraction of the run's UAV-steps at which the safety filter changed the command.
+
+        Parameters
+        ----------
+        run
+            Which run of the batch.
+
+        Returns
+        -------
+        float
+            Between 0 and 1 (0 without the filter).
+        """
         if self.overrides is None:
             return 0.0
         steps = self.scenario.steps * self.states.shape[2]
@@ -105,10 +136,18 @@ class SimulationResult:
     def collided_uavs(self, run: int = 0) -> dict[str, object]:
         """UAVs that came within the collision radius, from the pairs ever in collision.
 
-        Returns ``within`` (per group: how many of its UAVs came within the radius of another
-        UAV of the same group), ``within_pairs`` (pairs per group), ``between`` (per group: how
-        many of its UAVs came within the radius of a UAV of another group) and
-        ``between_pairs``.
+        Parameters
+        ----------
+        run
+            Which run of the batch.
+
+        Returns
+        -------
+        dict
+            ``within`` (per group: how many of its UAVs came within the radius of another UAV
+            of the same group), ``within_pairs`` (pairs per group), ``between`` (per group:
+            how many of its UAVs came within the radius of a UAV of another group) and
+            ``between_pairs``.
         """
         pairs = self.collision_pairs[run]
         G = len(self.scenario.groups)
@@ -130,8 +169,17 @@ class SimulationResult:
     def summary(self, run: int = 0) -> dict[str, Any]:
         """Scalar summary of one run (JSON-ready): minima and maxima over the run.
 
-        A value that does not exist is ``None`` and ``missing`` says why (a group of one UAV
-        has no within-group distance; one group has no between-group distance).
+        Parameters
+        ----------
+        run
+            Which run of the batch.
+
+        Returns
+        -------
+        dict
+            The run's metrics. A value that does not exist is ``None`` and ``missing`` says
+            why (a group of one UAV has no within-group distance; one group has no
+            between-group distance).
         """
         s = self.series
         sc = self.scenario
