@@ -110,9 +110,11 @@ def findings_section(res: dict, errata: Sequence[ErratumResult], claims: list[di
         Para(f"The paper: {PAPER}. One line per printed equation and quantitative claim that "
              "this report checks: its verdict, the number behind it and the section with the "
              "evidence. Of the " + str(len(rows)) + " lines, " + ", ".join(
-                 f"{c} {v}" for v, c in counts.items()) + ". A success fraction whose 95 % "
-             "interval contains 0.5 is inconclusive: its seeds cannot tell success from "
-             "failure."),
+                 f"{c} {word}" for word, c in zip(
+                     ("hold", "fail", "are inconclusive", "are ambiguous (a reading chosen)"),
+                     counts.values(), strict=True)) + ". A verdict judged on a fraction is "
+             "inconclusive when the fraction's 95 % interval contains its threshold: its seeds "
+             "cannot tell success from failure."),
         Table(("item", "what we find", "verdict", "section"), tuple(rows),
               caption="Table R0.1. The paper's equations and claims, checked.",
               widths=(18, 58, 12, 12),
