@@ -1,6 +1,7 @@
 """Sphinx configuration of the swarmstab documentation (``python -m sphinx -W -b html docs
-docs/_build/html``): MyST for the prose, numpydoc and autosummary for the API reference,
-pydata-sphinx-theme; nothing is fetched at build time."""
+docs/_build/html``): MyST (myst-nb) for the prose and the tutorial notebook, which every build
+executes; numpydoc and autosummary for the API reference; pydata-sphinx-theme. Nothing is
+fetched at build time."""
 
 from __future__ import annotations
 
@@ -13,16 +14,20 @@ release = swarmstab.__version__
 version = release
 
 extensions = [
-    "myst_parser",
+    "myst_nb",
     "numpydoc",
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
 ]
-source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 exclude_patterns = ["_build", "**.ipynb_checkpoints"]
 myst_enable_extensions = ["dollarmath", "colon_fence"]
 myst_heading_anchors = 3
+# the tutorial is executed by every build (and by the test suite, tests/test_tutorial.py)
+nb_execution_mode = "force"
+nb_execution_timeout = 600
+nb_execution_raise_on_error = True
 
 autosummary_generate = True
 autodoc_default_options = {"members": False}
