@@ -33,16 +33,40 @@ if TYPE_CHECKING:
 
 
 def new_figure(figsize: tuple[float, float], fig: Figure | None = None) -> Figure:
-    """``fig``, or a new :class:`matplotlib.figure.Figure` of ``figsize`` inches (not
-    registered with pyplot: no backend is chosen)."""
+    """``fig``, or a new figure (not registered with pyplot: no backend is chosen).
+
+    Parameters
+    ----------
+    figsize
+        Width and height of a new figure (inches).
+    fig
+        A figure to use instead.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig`` or the new figure.
+    """
     from matplotlib.figure import Figure
 
     return fig if fig is not None else Figure(figsize=figsize)
 
 
 def figure_axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
-    """The figure and axes to draw into: ``ax`` and its figure, or one new axes on a new
-    figure of ``figsize``."""
+    """The figure and axes to draw into.
+
+    Parameters
+    ----------
+    ax
+        Axes of the caller's, or ``None``.
+    figsize
+        Width and height of a new figure (inches), for ``ax`` ``None``.
+
+    Returns
+    -------
+    tuple of (matplotlib.figure.Figure, matplotlib.axes.Axes)
+        ``ax`` and its figure, or one new axes on a new figure.
+    """
     if ax is not None:
         return ax.get_figure(), ax  # type: ignore[return-value]
     fig = new_figure(figsize)
@@ -50,15 +74,38 @@ def figure_axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, 
 
 
 def colours() -> list[str]:
-    """matplotlib's colour cycle."""
+    """matplotlib's colour cycle.
+
+    Returns
+    -------
+    list of str
+        The colours of ``axes.prop_cycle``, in order.
+    """
     import matplotlib
 
     return matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
 
 
 def save_figure(fig: Figure, path: Path | str, **kw: Any) -> None:
-    """Save ``fig`` by the suffix of ``path`` (PNG, SVG, PDF, ...) without timestamps and with a
-    fixed SVG hash salt, so that the same figure gives the same bytes on every build."""
+    """Save a figure by the suffix of ``path`` (PNG, SVG, PDF, ...) without timestamps and
+    with a fixed SVG hash salt, so that the same figure gives the same bytes on every build.
+
+    Parameters
+    ----------
+    fig
+        The figure.
+    path
+        Where to write it; the suffix picks the format.
+    **kw
+        Further arguments of :meth:`matplotlib.figure.Figure.savefig`.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> fig = lines_plot({"a": (np.arange(3.0), np.ones(3))}, "x", "y", "t")
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_figure(fig, pathlib.Path(d) / "a.svg")
+    """
     import matplotlib
 
     fmt = Path(path).suffix.lstrip(".").lower() or "png"
@@ -81,10 +128,31 @@ PARAMETER_LABELS = {"V": "V (m/s)", "V2": "V2, speed of UAV 2 (m/s)",
 
 @dataclass(frozen=True)
 class Track:
-    """What a trajectory figure draws of one run: ``times`` (F,), ``positions`` (F, N, dims),
-    the final ``heading`` and ``pitch`` (N,), each UAV's ``group`` (N,), and the series
-    ``c_max`` and ``d_min_within`` (F, groups) and ``d_min_between`` (F,) (NaN where undefined);
-    the scenario's ``name``, group ``names``, ``collision_radius`` and ``seed``."""
+    """What a trajectory figure draws of one run (F frames, N UAVs).
+
+    Parameters
+    ----------
+    times
+        Recorded times (F,), s.
+    positions
+        Positions (F, N, dims), m.
+    heading, pitch
+        Each UAV's final heading and pitch (N,), rad.
+    group
+        Each UAV's group index (N,).
+    c_max, d_min_within
+        Per frame and group (F, groups), m; NaN where undefined.
+    d_min_between
+        Per frame (F,), m; NaN with one group.
+    name
+        The scenario's name.
+    names
+        The groups' names.
+    collision_radius
+        The scenario's collision radius, m.
+    seed
+        The run's seed.
+    """
 
     times: np.ndarray
     positions: np.ndarray
@@ -147,7 +215,20 @@ def _trajectory_panel(ax, track: Track, vertical: bool, colours) -> None:
 
 #: The panels of a trajectory figure, in order (their letters are (a), (b), ...).
 def track_panels(dims: int, groups: int) -> list[str]:
-    """The titles of :func:`plot_track`'s panels for ``dims`` and ``groups``."""
+    """The titles of :func:`track_plot`'s panels, in the order of their letters.
+
+    Parameters
+    ----------
+    dims
+        2 or 3 (a 3D run gets an altitude panel).
+    groups
+        Number of groups (two or more get a between-group panel).
+
+    Returns
+    -------
+    list of str
+        One title per panel.
+    """
     return (["trajectories, x-y"] + (["altitude, x-z"] if dims == 3 else [])
             + ["C_max of each group"]
             + (["D_min between groups"] if groups > 1 else []) + ["D_min within groups"])
@@ -158,7 +239,20 @@ def track_plot(track: Track, fig: Figure | None = None) -> Figure:
     (:func:`track_panels`): the paths (x-y, and x-z in 3D) with start and end markers, each
     group's C_max, the closest approach between groups (when there are two), and the
     within-group D_min (logarithmic: it is metres where the others are hundreds of metres),
-    each with the collision radius."""
+    each with the collision radius.
+
+    Parameters
+    ----------
+    track
+        One run (:meth:`Track.of` a simulation, or a stored track).
+    fig
+        An empty figure to draw the panels into (default: a new one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     dims = track.positions.shape[2]
     titles = track_panels(dims, len(track.names))
     cols = 2 if len(titles) == 4 else min(3, len(titles))  # legible at a page's width
@@ -210,13 +304,44 @@ def track_plot(track: Track, fig: Figure | None = None) -> Figure:
 
 def simulation_plot(result: SimulationResult, run: int = 0, fig: Figure | None = None
                     ) -> Figure:
-    """:func:`track_plot` of run ``run`` of a simulation."""
+    """:func:`track_plot` of one run of a simulation.
+
+    Parameters
+    ----------
+    result
+        The simulation (:func:`swarmstab.simulate`).
+    run
+        Which run of the batch.
+    fig
+        An empty figure to draw the panels into (default: a new one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     return track_plot(Track.of(result, run), fig)
 
 
 def pole_map_plot(spectra: dict[str, np.ndarray], title: str = "poles",
                   ax: Axes | None = None) -> Figure:
-    """Eigenvalues in the complex plane, one marker set per label."""
+    """Eigenvalues in the complex plane, one marker set per label.
+
+    Parameters
+    ----------
+    spectra
+        Label to eigenvalues (complex).
+    title
+        The axes' title.
+    ax
+        Axes to draw into (default: one on a new figure); a figure of the caller's is not
+        laid out again.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     own = ax is None  # lay out only a figure of our own
     fig, ax = figure_axes(ax, (5.5, 4.5))
     for label, ev in spectra.items():
@@ -232,11 +357,25 @@ def pole_map_plot(spectra: dict[str, np.ndarray], title: str = "poles",
 
 
 def loci_plot(loci: dict[str, list], fixed: str = "", fig: Figure | None = None) -> Figure:
-    """Eigenvalue loci (real parts against the parameter) for each swept parameter.
+    """Eigenvalue loci: real parts against the parameter, one panel per swept parameter.
 
     Real eigenvalues and complex pairs are drawn with their own markers (the legend names
     them); values where the equilibrium does not exist are marked by a dotted red line.
-    ``fixed`` names the parameters held fixed (shown as the figure title).
+
+    Parameters
+    ----------
+    loci
+        Parameter name to its :class:`~swarmstab.stability.linear.LocusRow` list
+        (:func:`swarmstab.locus`).
+    fixed
+        The parameters held fixed, shown as the figure's title.
+    fig
+        An empty figure to draw the panels into (default: a new one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
     """
     fig = new_figure((4.8 * len(loci), 4.2), fig)
     axes = fig.subplots(1, len(loci), squeeze=False)
@@ -268,7 +407,25 @@ def loci_plot(loci: dict[str, list], fixed: str = "", fig: Figure | None = None)
 
 def overlay_plot(t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray, names: list[str],
                  fig: Figure | None = None) -> Figure:
-    """Deviation from equilibrium: nonlinear simulation against the linear model."""
+    """Deviation from equilibrium: nonlinear simulation against the linear model, one
+    panel per state.
+
+    Parameters
+    ----------
+    t
+        Times (s).
+    nonlinear, linear
+        Deviations ``(len(t), 6)`` of the simulation and of the linear model.
+    names
+        The six states' names.
+    fig
+        An empty figure to draw the panels into (default: a new one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     fig = new_figure((12, 6), fig)
     axes = fig.subplots(2, 3, sharex=True)
     for i, ax in enumerate(axes.ravel()):
@@ -283,7 +440,27 @@ def overlay_plot(t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray, names
 def basin_plot(image: np.ndarray, extent: tuple[float, float, float, float],
                outcomes: tuple[str, ...], xlabel: str, ylabel: str, title: str,
                ax: Axes | None = None) -> Figure:
-    """A basin image: each grid point coloured by the index of its outcome in ``outcomes``."""
+    """A basin image: each grid point coloured by the index of its outcome.
+
+    Parameters
+    ----------
+    image
+        Outcome indices into ``outcomes``, one per grid point.
+    extent
+        ``(left, right, bottom, top)`` of the image in data units.
+    outcomes
+        The outcomes' names.
+    xlabel, ylabel, title
+        The axes' labels and title.
+    ax
+        Axes to draw into (default: one on a new figure); a figure of the caller's is not
+        laid out again.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
@@ -304,7 +481,31 @@ def basin_plot(image: np.ndarray, extent: tuple[float, float, float, float],
 def lines_plot(series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str, ylabel: str,
                title: str, bands: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
                ax: Axes | None = None) -> Figure:
-    """Labelled curves ``label -> (x, y)``, optionally with shaded bands ``(low, high)``."""
+    """Labelled curves, optionally with shaded bands.
+
+    Parameters
+    ----------
+    series
+        Label to ``(x, y)``.
+    xlabel, ylabel, title
+        The axes' labels and title.
+    bands
+        Label to ``(low, high)``, shaded about its curve.
+    ax
+        Axes to draw into (default: one on a new figure); a figure of the caller's is not
+        laid out again.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> lines_plot({"a": (np.arange(3.0), np.ones(3))}, "x", "y", "t").axes[0].get_xlabel()
+    'x'
+    """
     own = ax is None  # lay out only a figure of our own
     fig, ax = figure_axes(ax, (6, 4.5))
     for label, (x, y) in series.items():
@@ -322,7 +523,20 @@ def lines_plot(series: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str, yl
 def root_locus_plot(loci: dict[str, list], fig: Figure | None = None) -> Figure:
     """The root locus: the eigenvalues of :func:`loci_plot`'s sweeps in the complex plane,
     one panel per swept parameter, coloured by its value, with an arrow from the first to the
-    last value along each branch (branches matched by sorting the spectrum)."""
+    last value along each branch (branches matched by sorting the spectrum).
+
+    Parameters
+    ----------
+    loci
+        Parameter name to its :class:`~swarmstab.stability.linear.LocusRow` list.
+    fig
+        An empty figure to draw the panels into (default: a new one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     fig = new_figure((4.8 * len(loci), 4.4), fig)
     axes = fig.subplots(1, len(loci), squeeze=False)
     for ax, (name, rows) in zip(axes[0], loci.items(), strict=True):
@@ -354,7 +568,24 @@ def root_locus_plot(loci: dict[str, list], fig: Figure | None = None) -> Figure:
 def orbit_plot(t: np.ndarray, x: np.ndarray, y: np.ndarray, title: str,
                fig: Figure | None = None) -> Figure:
     """A periodic orbit of n UAVs: their paths in the plane over one period of the pair
-    distances (start: circles), and every pair distance against time."""
+    distances (start: circles), and every pair distance against time.
+
+    Parameters
+    ----------
+    t
+        Times (s).
+    x, y
+        Positions ``(len(t), n)`` (m).
+    title
+        The figure's title.
+    fig
+        An empty figure to draw the panels into (default: a new one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     fig = new_figure((10, 4.4), fig)
     a, b = fig.subplots(1, 2)
     n = x.shape[1]
@@ -379,7 +610,23 @@ def distributions_plot(groups: dict[str, np.ndarray], xlabel: str, ylabel: str, 
                        ax: Axes | None = None) -> Figure:
     """Every value of each group as a point (a strip, jittered deterministically), with its
     median and quartiles: a bimodal outcome shows as two clusters, not as a mean and a
-    standard deviation."""
+    standard deviation.
+
+    Parameters
+    ----------
+    groups
+        Label to its values.
+    xlabel, ylabel, title
+        The axes' labels and title.
+    ax
+        Axes to draw into (default: one on a new figure); a figure of the caller's is not
+        laid out again.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     own = ax is None  # lay out only a figure of our own
     fig, ax = figure_axes(ax, (max(6.0, 0.42 * len(groups)), 4.4))
     for k, values in enumerate(groups.values()):
@@ -396,11 +643,27 @@ def distributions_plot(groups: dict[str, np.ndarray], xlabel: str, ylabel: str, 
     return fig
 
 
-def unsafe_set_plot(slices: list[dict], title: str, radius: float, fig=None):
-    """Slices of an unsafe set (:func:`swarmstab.stability.reachability.unsafe_slices`) in UAV
-    1's body frame, in metres, one panel per relative heading, with the collision circle and
-    UAV 1's heading. Returns the :class:`matplotlib.figure.Figure` (no backend is chosen; the
-    caller saves or shows it)."""
+def unsafe_set_plot(slices: list[dict], title: str, radius: float,
+                    fig: Figure | None = None) -> Figure:
+    """Slices of an unsafe set in UAV 1's body frame, in metres, one panel per relative
+    heading, with the collision circle and UAV 1's heading.
+
+    Parameters
+    ----------
+    slices
+        :func:`swarmstab.stability.reachability.unsafe_slices` of an unsafe set.
+    title
+        The figure's title.
+    radius
+        The collision radius (m).
+    fig
+        A figure to draw into (default: a new one, laid out by constrained layout).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into (no backend chosen, nothing saved).
+    """
     from matplotlib.figure import Figure
 
     if fig is None:

@@ -80,7 +80,7 @@ EDGE_FRACTION = 0.1
 class EncounterParams:
     """Dimensional parameters of an encounter.
 
-    Attributes
+    Parameters
     ----------
     V
         Speed of UAV 1 (m/s).
@@ -482,7 +482,22 @@ def observed_order(f: tuple[float, float, float], h: tuple[float, float, float]
 
 @dataclass(frozen=True)
 class UnsafeSetResult:
-    """The unsafe set of one mode and its figures (:func:`unsafe_set`)."""
+    """The unsafe set of one mode and its figures (made by :func:`unsafe_set`).
+
+    Parameters
+    ----------
+    params
+        The encounter.
+    mode
+        Its mode.
+    tables
+        The value tables on the three grids, coarsest first.
+    figures
+        ``head_on_distance`` and ``guaranteed_range`` on the three grids, with their observed
+        orders and error bounds (turn radii).
+    exact_head_on
+        The closed-form head-on distance (turn radii), or ``None`` (adversarial).
+    """
 
     params: EncounterParams
     mode: str
@@ -502,7 +517,14 @@ class UnsafeSetResult:
         return max(f.error_bound for f in self.figures.values())
 
     def as_dict(self) -> dict[str, Any]:
-        """The JSON of ``swarmstab safety``."""
+        """The JSON of ``swarmstab safety``.
+
+        Returns
+        -------
+        dict
+            Distances in metres (the head-on distance, exact and on the grids, the guaranteed
+            range, the error bound), the grids and their convergence.
+        """
         L = self.params.turn_radius
         return {
             "mode": self.mode,
@@ -527,8 +549,28 @@ class UnsafeSetResult:
 def unsafe_set(params: EncounterParams, mode: str = "cooperative", n: int = DEFAULT_GRID,
                accuracy: str = DEFAULT_ACCURACY,
                progress: Callable[[str], None] | None = None) -> UnsafeSetResult:
-    """The unsafe set of ``mode`` on three grids (:func:`grid_sizes`), with the head-on
-    distance and the guaranteed range, their observed orders and error bounds."""
+    """The unsafe set of an encounter by Hamilton-Jacobi reachability, on three grids.
+
+    Parameters
+    ----------
+    params
+        Speeds, load-factor limit and collision radius.
+    mode
+        ``cooperative`` (both UAVs steer to avoid), ``non-cooperative`` (UAV 2 holds its
+        course) or ``adversarial`` (UAV 2 steers to collide).
+    n
+        Nodes of the finest grid per axis (:func:`grid_sizes` gives the three).
+    accuracy
+        The solver's accuracy (:data:`ACCURACIES`).
+    progress
+        Called with a line of text as each value table is solved or loaded.
+
+    Returns
+    -------
+    UnsafeSetResult
+        The value tables, the head-on distance and the guaranteed range with their observed
+        orders and error bounds, and the exact head-on distance where it exists.
+    """
     check_choice("mode", mode, MODES)
     check_choice("accuracy", accuracy, ACCURACIES)
     check_grid(n, params.r_c, params.s, mode)
@@ -555,9 +597,23 @@ SLICE_HEADINGS = (180.0, 135.0, 90.0, 0.0)
 def unsafe_slices(result: UnsafeSetResult, headings_deg: tuple[float, ...] = SLICE_HEADINGS,
                   size: int = 241) -> list[dict[str, Any]]:
     """The boundary of the unsafe set in UAV 1's body frame (x along its heading, y to its
-    left, metres), at each relative heading ``psi_2 - psi_1`` of ``headings_deg``: where UAV 2
-    may be for the pair to be unable to avoid collision. Each slice holds the zero level of
-    ``h`` (finest grid, trilinear) as polylines (points rounded to 1 cm)."""
+    left, metres): where UAV 2 may be for the pair to be unable to avoid collision.
+
+    Parameters
+    ----------
+    result
+        An unsafe set (:func:`unsafe_set`).
+    headings_deg
+        The relative headings ``psi_2 - psi_1`` (deg) of the slices.
+    size
+        Points per axis of the slices' sampling grid.
+
+    Returns
+    -------
+    list of dict
+        One slice per heading: ``heading_deg`` and ``lines``, the zero level of ``h`` (finest
+        grid, trilinear) as polylines of points rounded to 1 cm.
+    """
     import contourpy
 
     from swarmstab.stability.safety import interpolate  # the filter's own lookup
@@ -614,9 +670,24 @@ def head_on_gap(d: float, r_c: float, s: float, mode: str) -> float:
 
 @functools.lru_cache(maxsize=64)
 def exact_head_on(r_c: float, s: float, mode: str) -> float:
-    """The smallest head-on distance (turn radii) from which the pair avoids collision when
-    UAV 1 (and in ``cooperative`` UAV 2) turns at the limit at once: the root of
-    :func:`head_on_gap` in ``d``."""
+    """The smallest head-on distance from which the pair avoids collision when UAV 1 (and in
+    ``cooperative`` UAV 2) turns at the limit at once: the root of :func:`head_on_gap` in
+    ``d``.
+
+    Parameters
+    ----------
+    r_c
+        Collision radius, in turn radii (:attr:`EncounterParams.r_c`).
+    s
+        Speed ratio ``V_2 / V_1``.
+    mode
+        ``cooperative`` or ``non-cooperative`` (the adversarial pair has no closed form).
+
+    Returns
+    -------
+    float
+        The distance, in turn radii.
+    """
     return float(brentq(lambda d: head_on_gap(d, r_c, s, mode), r_c, r_c + 4.0 * (1 + s),
                         xtol=1e-12))
 

@@ -48,10 +48,28 @@ MAX_STIFFNESS = 1.0
 
 @dataclass(frozen=True, kw_only=True)
 class Weights:
-    """Rule weights of the superposition (10)-(11).
+    """Rule weights of the superposition (10)-(11); section 5.1's values by default.
 
-    ``w_c`` cohesion, ``w_f`` following, ``w_h`` homing, ``w_d`` dispersion, ``w_a``
-    alignment, ``w_av`` avoidance. Section 5 gives no alignment weight; it defaults to 0.
+    Parameters
+    ----------
+    w_c
+        Cohesion (12)-(13).
+    w_f
+        Following (14)-(19).
+    w_h
+        Homing (20)-(21).
+    w_d
+        Dispersion (22)-(23).
+    w_a
+        Alignment (24)-(25); section 5 gives none, so 0.
+    w_av
+        Avoidance (26)-(31).
+
+    Examples
+    --------
+    >>> from swarmstab.stability.scenario import Weights
+    >>> round(Weights().total, 2)
+    1.82
     """
 
     w_c: float = 0.5
@@ -76,11 +94,32 @@ class Weights:
 class Group:
     """One cluster and the recipe of its initial state.
 
-    UAVs start uniformly in a disc (2D) or ball (3D) of radius ``spread`` about
-    ``(x, y, z)``, headed ``heading_deg`` (+- ``heading_spread_deg``, uniform) at
-    ``pitch_deg``, with a minimum initial spacing of ``min_spacing``. Homing pursues a
-    signal source ``home_distance`` ahead of the centre along the initial heading, which keeps
-    the group on its original line of motion.
+    Parameters
+    ----------
+    name
+        The group's name (up to 40 characters).
+    size
+        Number of UAVs.
+    x, y, z
+        Centre of the start (m).
+    heading_deg, pitch_deg
+        Initial heading and pitch (deg); every UAV's heading is drawn uniformly within
+        ``heading_spread_deg`` of it.
+    spread
+        UAVs start uniformly in a disc (2D) or ball (3D) of this radius about the centre (m).
+    heading_spread_deg
+        Half-width of the initial headings' spread (deg).
+    min_spacing
+        Smallest initial distance between two UAVs of the group (m).
+    home_distance
+        Homing pursues a signal source this far ahead of the centre along the initial
+        heading, which keeps the group on its original line of motion (m).
+
+    Examples
+    --------
+    >>> from swarmstab.stability.scenario import Group
+    >>> Group(name="A", size=4).spread
+    150.0
     """
 
     name: str
@@ -114,7 +153,18 @@ class Group:
         """Refuse a spacing that cannot fit: ``size`` discs (balls) of radius
         ``min_spacing/2`` may cover at most 0.85 (3D: 0.65) of the disc (ball) of radius
         ``spread + min_spacing/2``, below the densest packings (0.91, 0.74); the rejection
-        sampler of the initial state says so if a feasible spacing still jams."""
+        sampler of the initial state says so if a feasible spacing still jams.
+
+        Parameters
+        ----------
+        dims
+            2 (discs) or 3 (balls).
+
+        Raises
+        ------
+        InputError
+            When the group cannot be packed, naming the group and its spacing.
+        """
         if self.size < 2 or self.min_spacing == 0:
             return
         limit = 0.85 if dims == 2 else 0.65

@@ -40,7 +40,7 @@ def describe_sizes(name: str, rows: list[Row]) -> str:
     """The size of an experiment's result as a phrase, computed from its rows."""
     seeds = sorted({int(r["seeds"]) for r in rows if "seeds" in r})
     per = f", {'/'.join(str(s) for s in seeds)} seeds per cell" if seeds else ""
-    return f"{len(rows)} rows{per}"
+    return f"{len(rows)} row{'' if len(rows) == 1 else 's'}{per}"
 
 
 def in_checkout() -> bool:
