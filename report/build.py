@@ -23,7 +23,13 @@ from swarmstab.derivations.errata import ErratumResult
 from swarmstab.derivations.errors import InputError
 from swarmstab.report.backends_section import backends_section
 from swarmstab.report.figure_dir import KEY_SENTENCE, FigureDir, figures_key, stated_key
-from swarmstab.report.findings import VERDICT, erratum_anchor, findings_section
+from swarmstab.report.findings import (
+    VERDICT,
+    encounter_counts,
+    erratum_anchor,
+    findings_section,
+    three_way,
+)
 from swarmstab.report.render import (
     Block,
     Code,
@@ -308,10 +314,6 @@ def _fraction(r: dict, value: str, low: str, high: str) -> str:
     return f"{_g(r[value], 2)} [{_g(r[low], 2)}, {_g(r[high], 2)}]"
 
 
-def _count(flags: list, value: bool | None) -> int:
-    return sum(1 for f in flags if f is value)
-
-
 def table1_appendix(t1: list[dict]) -> Table:
     """Table RA.1: Table 1 cell by cell, every class with its 95 % interval."""
     return Table(("Z_D (m)", "scheme", "ours (majority)", "paper", "agree",
@@ -347,8 +349,9 @@ def reproduction_section(res: dict, fig_dir: FigureDir) -> list[Block]:
 
     t1, t2, f14, sr = res["table1"], res["table2"], res["fig14"], res["sensor-range"]
     claims = claims_summary(res)
-    a1 = [r["agree"] for r in t1]
-    a2, a2w = [r["agree"] for r in t2], [r["agree_within"] for r in t2]
+    a1 = three_way([r["agree"] for r in t1])
+    a2 = three_way([r["agree"] for r in t2])
+    a2w = three_way([r["agree_within"] for r in t2])
     grid = fig_dir / "table1_grid.svg"
     fig_dir.draw(grid, lambda: table1_grid_plot(t1))
     series = {}
@@ -380,8 +383,8 @@ def reproduction_section(res: dict, fig_dir: FigureDir) -> list[Block]:
         Heading(3, "7.1 Table 1: group-wise collision avoidance against Z_D"),
         Para(f"A cell agrees when most of its runs end in the paper's class (the 95 % interval "
              f"of that class's fraction above one half), differs when the interval lies below "
-             f"one half, and is inconclusive otherwise: agrees in {_count(a1, True)}, differs in "
-             f"{_count(a1, False)}, inconclusive in {_count(a1, None)} of {len(t1)} cells. C: "
+             f"one half, and is inconclusive otherwise: agrees in {a1[0]}, differs in "
+             f"{a1[1]}, inconclusive in {a1[2]} of {len(t1)} cells. C: "
              "a collision between groups; CA: avoided, but a UAV left its group (farther than "
              "the structure radius from its centroid); GCA: group-wise avoidance. Every cell "
              "with its intervals: [Table RA.1](#table-ra-1)."),
@@ -393,10 +396,10 @@ def reproduction_section(res: dict, fig_dir: FigureDir) -> list[Block]:
              "ours is Yes when the 95 % interval of the success fraction lies above one half, "
              "No when it lies below, inconclusive otherwise. D_min is read both ways: by the "
              "paper's definition (the smallest distance between two UAVs of one group, at the "
-             f"recorded frames) ours agrees in {_count(a2w, True)}, differs in "
-             f"{_count(a2w, False)} and is inconclusive in {_count(a2w, None)} of {len(t2)} "
+             f"recorded frames) ours agrees in {a2w[0]}, differs in "
+             f"{a2w[1]} and is inconclusive in {a2w[2]} of {len(t2)} "
              f"cells; by the closest approach between groups (every step), "
-             f"{_count(a2, True)} / {_count(a2, False)} / {_count(a2, None)}."),
+             f"{a2[0]} / {a2[1]} / {a2[2]}."),
         Table(("method", "sigma (m)", "paper", "within a group: success [95% CI]", "ours",
                "median D_min within (m)", "between groups: success [95% CI]", "ours",
                "collision-free runs", "runs"),
@@ -407,7 +410,7 @@ def reproduction_section(res: dict, fig_dir: FigureDir) -> list[Block]:
                      _g(r["collision_free_fraction"], 2), str(r["seeds"])) for r in t2),
               caption="Table R7.2. Table 2, cell by cell, with both readings of D_min (the "
               "row is coloured by the paper's reading; uncoloured: inconclusive).",
-              classes=tuple(AGREE_CLASS[f] for f in a2w)),
+              classes=tuple(AGREE_CLASS[r["agree_within"]] for r in t2)),
         Heading(3, "7.3 Figure 14: flock size against the weights"),
         Para("One group without aliens; the flock size is the mean distance of its UAVs from "
              "its centroid over the second half of the run. The runs of one weight setting "
@@ -470,9 +473,7 @@ def encounters_section(rows: list[dict], fig_dir: FigureDir) -> list[Block]:
 
     cases = trajectory_cases()
     figures = paper_data.figures()
-    agree = sum(1 for r in rows if r["agree"])
-    outcome = sum(1 for r in rows if r["agree_outcome"])
-    colliding = sum(1 for r in rows if r["collisions_within"])
+    agree, outcome, colliding = encounter_counts(rows)
     out: list[Block] = [
         Heading(2, "8. Encounters: the paper's trajectory figures, ours"),
         Para("Each figure is one run of our simulator with the seed of its scenario, drawn "

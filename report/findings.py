@@ -57,10 +57,24 @@ def _claim_rows(claims: list[dict], link: Callable[[str, str], str]) -> list[Row
     return rows
 
 
+def three_way(flags: Sequence[bool | None]) -> tuple[int, int, int]:
+    """How many of the three-valued verdicts ``flags`` agree (True), differ (False) and are
+    inconclusive (None)."""
+    a, b, c = (sum(1 for f in flags if f is v) for v in (True, False, None))
+    return a, b, c
+
+
+def encounter_counts(rows: Sequence[dict]) -> tuple[int, int, int]:
+    """Of the encounter rows: how many agree (the paper's outcome, no collision within a
+    group), how many have the paper's outcome, and how many have a collision within a group."""
+    return (sum(1 for r in rows if r["agree"]), sum(1 for r in rows if r["agree_outcome"]),
+            sum(1 for r in rows if r["collisions_within"]))
+
+
 def _tally(flags: Sequence[bool | None]) -> tuple[str, str]:
     """``agrees in a, differs in b, inconclusive in c`` and the overall verdict: holds when
     all agree, fails when one differs, else inconclusive."""
-    a, b, c = (sum(1 for f in flags if f is v) for v in (True, False, None))
+    a, b, c = three_way(flags)
     verdict = "holds" if a == len(flags) else "fails" if b else "inconclusive"
     return f"agrees in {a}, differs in {b}, inconclusive (interval across 0.5) in {c}", verdict
 
@@ -76,9 +90,7 @@ def _table_rows(res: dict, link: Callable[[str, str], str]) -> list[Row]:
         text, verdict = _tally([r[f"agree{suffix}"] for r in t2])
         rows.append((f"Table 2: success of {len(t2)} cells (method, sigma), by {what}", text,
                      verdict, link("7.2", "7.2 ")))
-    agree = sum(1 for r in enc if r["agree"])
-    outcome = sum(1 for r in enc if r["agree_outcome"])
-    colliding = sum(1 for r in enc if r["collisions_within"])
+    agree, outcome, colliding = encounter_counts(enc)
     rows.append((f"Trajectory figures ({len(enc)}): the outcome their prose states, with no "
                  "collision within a group (the paper: a non-zero D_min ensures none)",
                  f"the outcome agrees in {outcome}; UAVs of one group collide in {colliding}; "
@@ -123,4 +135,5 @@ def findings_section(res: dict, errata: Sequence[ErratumResult], claims: list[di
     ]
 
 
-__all__ = ["ERRATA_FINDING", "PAPER", "VERDICT", "erratum_anchor", "findings_section"]
+__all__ = ["ERRATA_FINDING", "PAPER", "VERDICT", "encounter_counts", "erratum_anchor",
+           "findings_section", "three_way"]
